@@ -1,0 +1,53 @@
+"""Input checking shared by the API and the CLI.
+
+Every public entry point that takes physical parameters passes them through
+:func:`check_positive` so that a bad value produces a ``ValueError`` naming the
+parameter, which the CLI turns into exit code 2 without a traceback.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+__all__ = ["check_positive", "check_finite", "check_params"]
+
+
+def _as_float(name: str, value) -> float:
+    if isinstance(value, bool):
+        raise ValueError(f"parameter {name!r} must be a number, got the boolean {value!r}")
+    if isinstance(value, str):
+        try:
+            value = float(value)
+        except ValueError:
+            raise ValueError(f"parameter {name!r} must be a number, got {value!r}") from None
+    if not isinstance(value, numbers.Real):
+        try:
+            value = float(value)
+        except (TypeError, ValueError):
+            raise ValueError(
+                f"parameter {name!r} must be a real number, got {value!r} "
+                f"of type {type(value).__name__}"
+            ) from None
+    return float(value)
+
+
+def check_finite(name: str, value) -> float:
+    """Return ``value`` as a float, raising ``ValueError`` unless it is a finite real."""
+    x = _as_float(name, value)
+    if not math.isfinite(x):
+        raise ValueError(f"parameter {name!r} must be finite, got {x!r}")
+    return x
+
+
+def check_positive(name: str, value) -> float:
+    """Return ``value`` as a float, raising ``ValueError`` unless it is finite and > 0."""
+    x = check_finite(name, value)
+    if not x > 0:
+        raise ValueError(f"parameter {name!r} must be positive, got {x!r}")
+    return x
+
+
+def check_params(**params) -> dict[str, float]:
+    """Check that every keyword is a finite positive real; return them as floats."""
+    return {k: check_positive(k, v) for k, v in params.items()}
