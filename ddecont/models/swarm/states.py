@@ -25,7 +25,8 @@ from scipy.optimize import brentq
 from ..._validation import check_params
 from ...errors import StateDoesNotExist
 
-__all__ = ["RingState", "RotatingState", "ring_state", "rotating_state"]
+__all__ = ["RingState", "RotatingState", "ring_state", "rotating_state", "rotating_omega",
+           "rotating_omegas", "rotating_radius_squared", "omega_equation"]
 
 
 @dataclass(frozen=True)
