@@ -1,0 +1,356 @@
+"""Locating the zeros of an analytic function inside a rectangle.
+
+Contour-integral moments (Delves & Lyness 1967; Kravanja & Van Barel 2000):
+in normalised coordinates ``u = (z - c) / r`` of a box,
+
+    s_p = (1 / 2 pi i) \\oint u^p f'(z) / f(z) dz = sum_k m_k u_k^p,         (1)
+
+the zeros ``u_k`` (multiplicities ``m_k``) are the eigenvalues of the pencil
+``H_1 - u H_0`` with the Hankel matrices ``H_0 = [s_{i+j}]``,
+``H_1 = [s_{i+j+1}]`` of size ``n`` = number of distinct zeros (the numerical
+rank of the ``N x N`` Hankel matrix, ``N = s_0``); the ``m_k`` solve the
+Vandermonde system ``sum_k m_k u_k^p = s_p``, ``p < n``.  Moments are
+computed by Gauss-Legendre quadrature on each side, doubled until converged.
+
+A box whose count exceeds ``max_per_box``, whose moments do not converge, or
+whose Hankel matrix has no clear numerical rank is split (the cut is moved
+when a zero lies near it).  Each approximation is polished by Newton's method
+(``z -= m f / f'`` for multiplicity ``m``) and must stay in its box; the
+multiplicities must add up to the certified count.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import RootCountError
+from .contours import Rectangle
+from .counting import count_zeros
+
+__all__ = ["RootResult", "find_roots", "rightmost"]
+
+_FRACTIONS = (0.5, 0.46, 0.54, 0.42, 0.58, 0.37, 0.63)
+
+
+class RootResult:
+    """Zeros located in a region.
+
+    Attributes
+    ----------
+    roots : complex ndarray
+        Distinct zeros, sorted by decreasing real part.
+    multiplicities : int ndarray
+    residuals : float ndarray
+        ``|f|`` at each polished zero.
+    region : Rectangle
+    count : int
+        Certified number of zeros (with multiplicity) in the region.
+    evaluations : int
+    status : str
+        ``"ok"`` when the multiplicities add up to ``count``, else ``"incomplete"``.
+    message : str
+    """
+
+    def __init__(self, roots, multiplicities, residuals, region=None, count=None,
+                 evaluations=0, status="ok", message=""):
+        roots = np.asarray(roots, dtype=complex).ravel()
+        order = np.lexsort((-roots.imag, -roots.real))
+        self.roots = roots[order]
+        self.multiplicities = np.asarray(multiplicities, dtype=int).ravel()[order]
+        self.residuals = np.asarray(residuals, dtype=float).ravel()[order]
+        self.region = region
+        self.count = int(self.multiplicities.sum()) if count is None else int(count)
+        self.evaluations = int(evaluations)
+        self.status = status
+        self.message = message
+
+    def __len__(self):
+        return self.roots.size
+
+    def __repr__(self):
+        lines = [f"RootResult(status={self.status!r}, count={self.count}, "
+                 f"distinct={self.roots.size}, evaluations={self.evaluations})"]
+        for z, m, r in zip(self.roots, self.multiplicities, self.residuals):
+            lines.append(f"  {z.real:+.12e} {z.imag:+.12e}i  mult {m}  |f| {r:.1e}")
+        return "\n".join(lines)
+
+    def to_json(self) -> str:
+        reg = None if self.region is None else [self.region.x0, self.region.x1,
+                                                self.region.y0, self.region.y1]
+        return json.dumps({"roots": [[z.real, z.imag] for z in self.roots],
+                           "multiplicities": self.multiplicities.tolist(),
+                           "residuals": self.residuals.tolist(), "region": reg,
+                           "count": self.count, "evaluations": self.evaluations,
+                           "status": self.status, "message": self.message})
+
+    @classmethod
+    def from_json(cls, text: str) -> "RootResult":
+        d = json.loads(text)
+        d["roots"] = [complex(x, y) for x, y in d["roots"]]
+        d["region"] = None if d["region"] is None else Rectangle(*d["region"])
+        return cls(**d)
+
+    def plot(self, ax=None):
+        """Roots in the complex plane (marker size grows with multiplicity)."""
+        if ax is None:
+            import matplotlib.pyplot as plt
+            _, ax = plt.subplots()
+        if self.region is not None:
+            self.region.plot(ax, color="0.6")
+        ax.scatter(self.roots.real, self.roots.imag, s=20 * self.multiplicities, c="C3",
+                   zorder=3)
+        ax.axvline(0, color="k", lw=0.5)
+        ax.set_xlabel("Re λ")
+        ax.set_ylabel("Im λ")
+        return ax
+
+
+class _Counter:
+    def __init__(self, f, df, min_distance):
+        self.f, self.df, self.min_distance = f, df, min_distance
+        self.evaluations = 0
+
+    def count(self, box):
+        res = count_zeros(self.f, box, self.df, min_distance=self.min_distance)
+        self.evaluations += res.evaluations
+        return res.count
+
+
+def _moments(f, df, box, nmom, counter, tol=1e-11):
+    """Normalised moments (1) by Gauss-Legendre quadrature on the 4 sides."""
+    c = box.center
+    r = max(box.half_widths)
+    prev = None
+    for n in (32, 64, 128, 256, 512, 1024):
+        x, w = np.polynomial.legendre.leggauss(n)
+        s = np.zeros(nmom, dtype=complex)
+        for piece in box.pieces:
+            z = piece.point((x + 1) / 2)
+            dz = piece.tangent((x + 1) / 2) * (w / 2)
+            g = df(z) / f(z)
+            counter.evaluations += n
+            u = (z - c) / r
+            s += (u[None, :] ** np.arange(nmom)[:, None] * (g * dz)[None, :]).sum(axis=1)
+        s /= 2j * np.pi
+        if prev is not None and np.max(np.abs(s - prev)) < tol * max(1.0, np.max(np.abs(s))):
+            return s, c, r
+        prev = s
+    return None, c, r
+
+
+def _newton(f, df, z, m, maxit=60):
+    for _ in range(maxit):
+        with np.errstate(all="ignore"):
+            fz, dfz = complex(f(np.array([z]))[0]), complex(df(np.array([z]))[0])
+        if fz == 0 or dfz == 0 or not np.isfinite(fz) or not np.isfinite(dfz):
+            break
+        step = m * fz / dfz
+        z -= step
+        if abs(step) <= 4e-16 * max(1.0, abs(z)):
+            break
+    return z
+
+
+def _box_roots(f, df, box, N, counter):
+    """Roots of one box with certified count ``N``, or None to ask for a split."""
+    s, c, r = _moments(f, df, box, 2 * N, counter)
+    if s is None or abs(s[0] - N) > 1e-6:
+        return None
+    H0 = scipy.linalg.hankel(s[:N], s[N - 1:2 * N - 1])
+    sv = scipy.linalg.svdvals(H0)
+    rel = sv / sv[0]
+    n = int(np.sum(rel > 1e-8))
+    if n < N and rel[n - 1] < 1e-4:  # no clear gap between kept and dropped values
+        return None
+    H0n = scipy.linalg.hankel(s[:n], s[n - 1:2 * n - 1])
+    H1n = scipy.linalg.hankel(s[1:n + 1], s[n:2 * n])
+    u = scipy.linalg.eigvals(H1n, H0n)
+    if not np.all(np.isfinite(u)):
+        return None
+    V = u[None, :] ** np.arange(n)[:, None]
+    m = np.linalg.solve(V, s[:n])
+    mi = np.rint(m.real).astype(int)
+    if np.any(np.abs(m - mi) > 0.1) or np.any(mi < 1) or mi.sum() != N:
+        return None
+    zs = c + r * u
+    out = []
+    for z, k in zip(zs, mi):
+        zp = _newton(f, df, complex(z), int(k))
+        counter.evaluations += 2
+        if not box.contains(zp) or abs(zp - z) > 0.1 * r:
+            return None
+        out.append((zp, int(k)))
+    zz = np.array([z for z, _ in out])
+    if zz.size > 1:
+        d = np.abs(zz[:, None] - zz[None, :])
+        np.fill_diagonal(d, np.inf)
+        if np.min(d) < 1e-10 * r:
+            return None
+    return out
+
+
+def _split(box, N, counter):
+    for frac in _FRACTIONS:
+        kids = box.subdivide(frac)
+        try:
+            counts = [counter.count(k) for k in kids]
+        except RootCountError:
+            continue
+        if sum(counts) == N:
+            return list(zip(kids, counts))
+    return None
+
+
+def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int = 40,
+               min_distance: float = 1e-10) -> RootResult:
+    """All zeros of ``f`` inside the rectangle ``region``, with multiplicities.
+
+    Parameters
+    ----------
+    f, df : callable
+        Vectorised ``f(z)`` and ``f'(z)``.
+    region : Rectangle
+    max_per_box : int
+        Largest count handled by one moment computation.
+    max_depth : int
+        Subdivision depth limit (a cluster narrower than ``2**-max_depth``
+        times the region is reported as one multiple zero).
+
+    Returns
+    -------
+    RootResult
+        ``status == "ok"`` when the located multiplicities add up to the
+        certified count; otherwise ``"incomplete"`` with a message.
+
+    Raises
+    ------
+    RootCountError
+        If the count on ``region`` itself cannot be certified.
+    """
+    if not isinstance(region, Rectangle):
+        raise ValueError(f"region must be a Rectangle, got {type(region).__name__}")
+    counter = _Counter(f, df, min_distance)
+    total = counter.count(region)
+    stack = [(region, total, 0)]
+    found: list[tuple[complex, int]] = []
+    problems = []
+    while stack:
+        box, N, depth = stack.pop()
+        if N == 0:
+            continue
+        if N <= max_per_box:
+            got = _box_roots(f, df, box, N, counter)
+            if got is not None:
+                found.extend(got)
+                continue
+        if depth >= max_depth:
+            problems.append(f"unresolved cluster of {N} zeros near {box.center:.6g}")
+            continue
+        kids = _split(box, N, counter)
+        if kids is None:
+            problems.append(f"could not split {box!r} holding {N} zeros")
+            continue
+        stack.extend((k, n, depth + 1) for k, n in kids)
+    roots = [z for z, _ in found]
+    mult = [k for _, k in found]
+    res = np.abs(f(np.array(roots, dtype=complex))) if roots else np.array([])
+    ok = sum(mult) == total and not problems
+    return RootResult(roots, mult, res, region, total, counter.evaluations,
+                      "ok" if ok else "incomplete", "; ".join(problems))
+
+
+_SHIFTED = {}
+
+
+def _shifted(cf):
+    """``cf`` with ``lam -> lam - _sigma_shift`` (cached), for bounds on Re lam >= -sigma."""
+    key = id(cf)
+    hit = _SHIFTED.get(key)
+    if hit is not None and hit[0] is cf:
+        return hit[1]
+    import sympy as sp
+
+    from ..characteristic import CharacteristicFunction
+    s = sp.Symbol("_sigma_shift")
+    sh = CharacteristicFunction(cf.expr.subs(cf.lam, cf.lam - s),
+                                tuple(cf.parameters) + ("_sigma_shift",),
+                                real_coefficients=cf.real_coefficients)
+    _SHIFTED[key] = (cf, sh)
+    return sh
+
+
+def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
+              deflate: bool = True, **params) -> RootResult:
+    """The ``n`` rightmost roots of a retarded characteristic function.
+
+    Every root with ``Re lam >= -sigma`` obeys ``|lam + sigma| <= rho_sigma``,
+    the modulus bound of ``f(mu - sigma)`` on ``Re mu >= 0``; all of them are
+    located in the rectangle ``[-sigma, -sigma + R] x [-R, R]``
+    (``R = 1.05 rho_sigma``), doubling ``sigma`` until ``n`` are found.
+
+    Parameters
+    ----------
+    cf : CharacteristicFunction
+    n : int
+        Number of roots wanted (counted without multiplicity).
+    sigma, sigma_max : float
+        First and largest depth of the strip searched.
+    deflate : bool
+        Divide out the neutral roots first (they are then not returned).
+    **params
+        Scalar parameter values.
+
+    Returns
+    -------
+    RootResult
+        The (up to) ``n`` rightmost distinct roots; ``status="incomplete"`` if
+        fewer than ``n`` were found with ``Re lam >= -sigma_max``.
+    """
+    from .unstable import _Deflated
+
+    if int(n) != n or n < 1:
+        raise ValueError(f"n must be a positive integer, got {n!r}")
+    if not (np.isfinite(sigma) and sigma > 0 and sigma_max >= sigma):
+        raise ValueError(f"need 0 < sigma <= sigma_max, got sigma={sigma!r}, "
+                         f"sigma_max={sigma_max!r}")
+    vals = dict(zip(cf.parameters, cf.param_values(params)))
+    neutral = cf.neutral(**vals) if deflate else []
+    ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
+
+    def f(z):
+        z = np.asarray(z, dtype=complex)
+        return ev(z, np.zeros(z.shape, dtype=int))[0]
+
+    def df(z):
+        z = np.asarray(z, dtype=complex)
+        v, g = ev(z, np.zeros(z.shape, dtype=int))
+        with np.errstate(invalid="ignore"):
+            return v * g
+
+    sh = _shifted(cf)
+    evals = 0
+    while True:
+        rho_s = sh.modulus_bound(**vals, _sigma_shift=sigma)
+        R = 1.05 * rho_s
+        res = None
+        for nudge in (1.0, 1.013, 0.987, 1.029):
+            try:
+                res = find_roots(f, df, Rectangle(-sigma * nudge, -sigma + R, -R, R))
+                break
+            except RootCountError:
+                continue
+        if res is None:
+            raise RootCountError(f"could not certify a count in the strip Re > -{sigma}")
+        evals += res.evaluations
+        if res.status != "ok" or len(res) >= n or sigma >= sigma_max:
+            break
+        sigma = min(2 * sigma, sigma_max)
+    k = min(n, len(res))
+    status = res.status if len(res) >= n else "incomplete"
+    msg = res.message or ("" if len(res) >= n else
+                          f"only {len(res)} roots with Re lam > -{sigma}")
+    return RootResult(res.roots[:k], res.multiplicities[:k], res.residuals[:k], res.region,
+                      int(res.multiplicities[:k].sum()), evals, status, msg)

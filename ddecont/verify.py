@@ -1,0 +1,247 @@
+"""High-precision verification with mpmath.
+
+* :func:`mp_polish_root` -- Newton's method ``lam <- lam - m f(lam)/f'(lam)`` on
+  a :class:`~ddecont.characteristic.CharacteristicFunction` at ``dps`` digits,
+  with a certificate: the residual ``|f|``, ``|f'|`` and the last Newton
+  correction ``|f/f'|`` (an estimate of the distance to the root for a simple
+  root).
+* :func:`root_multiplicity` -- Taylor coefficients ``f^(j)(lam)/j!`` at a
+  root, at high precision: the multiplicity is the index of the first one
+  that is not zero to the working accuracy.
+* :func:`mp_newton` -- Newton's method for a small nonlinear system
+  ``F(x) = 0`` with Jacobian ``J``, in mpmath (used to refine codimension-two
+  points); converged when ``||F|| < 10**(5 - dps)`` (max norm).
+
+Parameters may be given as strings (``"3.243"``) to keep full precision.
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import mpmath
+import sympy as sp
+
+__all__ = ["MpRoot", "mp_polish_root", "Multiplicity", "root_multiplicity", "NewtonResult",
+           "mp_newton"]
+
+
+def _check_dps(dps):
+    if int(dps) != dps or dps < 15 or dps > 10_000:
+        raise ValueError(f"dps must be an integer in [15, 10000], got {dps!r}")
+    return int(dps)
+
+
+class MpRoot:
+    """A root polished in mpmath.
+
+    Attributes
+    ----------
+    root : mpmath.mpc
+    residual : mpmath.mpf
+        ``|f(root)|``.
+    derivative : mpmath.mpf
+        ``|f'(root)|``.
+    error_estimate : mpmath.mpf
+        ``multiplicity * |f/f'|`` at the root (the size of the next Newton step).
+    multiplicity : int
+    iterations : int
+    converged : bool
+        ``error_estimate <= 10**(-dps) * max(1, |root|)``.
+    dps : int
+    """
+
+    def __init__(self, root, residual, derivative, error_estimate, multiplicity, iterations,
+                 converged, dps):
+        self.root = root
+        self.residual = residual
+        self.derivative = derivative
+        self.error_estimate = error_estimate
+        self.multiplicity = multiplicity
+        self.iterations = iterations
+        self.converged = converged
+        self.dps = dps
+
+    def __repr__(self):
+        with mpmath.workdps(self.dps):
+            r = mpmath.nstr(self.root, self.dps)
+        return (f"MpRoot(root={r}, residual={mpmath.nstr(self.residual, 3)}, "
+                f"error_estimate={mpmath.nstr(self.error_estimate, 3)}, "
+                f"multiplicity={self.multiplicity}, converged={self.converged})")
+
+
+def mp_polish_root(cf, lam0, dps: int = 30, *, multiplicity: int = 1, maxiter: int = 100,
+                   **params) -> MpRoot:
+    """Polish a root of ``cf`` to ``dps`` significant digits.
+
+    Newton (``multiplicity = 1``) or its modified form ``lam -= m f / f'`` for
+    a root of known multiplicity ``m``, run at ``dps + 10`` digits until the
+    correction is below ``10**-(dps + 5) * max(1, |lam|)``.
+
+    Returns
+    -------
+    MpRoot
+        ``converged`` is False (never raised) when the iteration stalls; check it.
+    """
+    dps = _check_dps(dps)
+    if int(multiplicity) != multiplicity or multiplicity < 1:
+        raise ValueError(f"multiplicity must be a positive integer, got {multiplicity!r}")
+    with mpmath.workdps(dps + 10):
+        lam = mpmath.mpc(lam0)
+        tol = mpmath.mpf(10) ** (-(dps + 5))
+        it = 0
+        for it in range(1, maxiter + 1):
+            f = cf.mp(lam, **params)
+            d = cf.mp_dlam(lam, **params)
+            if f == 0 or d == 0:
+                break
+            step = multiplicity * f / d
+            lam -= step
+            if abs(step) <= tol * max(1, abs(lam)):
+                break
+        f = cf.mp(lam, **params)
+        d = cf.mp_dlam(lam, **params)
+        est = (mpmath.mpf(0) if f == 0 else
+               multiplicity * abs(f / d) if d != 0 else mpmath.inf)
+        converged = bool(est <= mpmath.mpf(10) ** (-dps) * max(1, abs(lam)))
+        return MpRoot(+lam, abs(f), abs(d), est, int(multiplicity), it, converged, dps)
+
+
+class Multiplicity:
+    """Taylor coefficients at a point and the multiplicity they imply.
+
+    Attributes
+    ----------
+    multiplicity : int
+        Index of the first coefficient ``|f^(j)/j!|`` above ``threshold``.
+    coefficients : list of mpmath.mpf
+        ``|f^(j)(lam) / j!|`` for ``j = 0 .. max_order``.
+    threshold : mpmath.mpf
+    """
+
+    def __init__(self, multiplicity, coefficients, threshold):
+        self.multiplicity = multiplicity
+        self.coefficients = coefficients
+        self.threshold = threshold
+
+    def __repr__(self):
+        cs = ", ".join(mpmath.nstr(c, 3) for c in self.coefficients)
+        return f"Multiplicity({self.multiplicity}, coefficients=[{cs}])"
+
+
+_DERIVS: dict = {}
+
+
+def _mp_derivative(cf, j):
+    key = (id(cf), j)
+    hit = _DERIVS.get(key)
+    if hit is None or hit[0] is not cf.expr:
+        syms = [sp.Symbol(p) for p in cf.parameters]
+        by_name = {s.name: s for s in cf.expr.free_symbols}
+        syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
+        fn = sp.lambdify((cf.lam, *syms), sp.diff(cf.expr, cf.lam, j), modules="mpmath")
+        hit = (cf.expr, fn)
+        _DERIVS[key] = hit
+    return hit[1]
+
+
+def root_multiplicity(cf, lam, dps: int = 30, *, max_order: int = 6, threshold=None,
+                      **params) -> Multiplicity:
+    """Multiplicity of the root ``lam`` from high-precision Taylor coefficients.
+
+    The derivatives ``f^(j)`` are sympy derivatives of ``cf.expr`` evaluated
+    in mpmath at ``dps`` digits.  ``lam`` should be accurate to about
+    ``dps / m`` digits for an ``m``-fold root (as :func:`mp_polish_root`
+    gives); the default ``threshold`` is ``10**(-dps/(2 max_order))`` times
+    the largest coefficient.
+    """
+    dps = _check_dps(dps)
+    with mpmath.workdps(dps):
+        vals = [mpmath.mpmathify(v) for v in cf.param_values(params, check=False)]
+        lam = mpmath.mpc(lam)
+        coeffs = []
+        for j in range(max_order + 1):
+            coeffs.append(abs(_mp_derivative(cf, j)(lam, *vals)) / mpmath.factorial(j))
+        scale = max(coeffs)
+        thr = (mpmath.mpf(threshold) if threshold is not None
+               else scale * mpmath.mpf(10) ** (-dps / (2 * max_order)))
+        m = next((j for j, c in enumerate(coeffs) if c > thr), max_order + 1)
+        return Multiplicity(m, coeffs, thr)
+
+
+class NewtonResult:
+    """Outcome of :func:`mp_newton`.
+
+    Attributes
+    ----------
+    x : list of mpmath numbers
+    residual : mpmath.mpf
+        Max-norm of ``F(x)``.
+    iterations : int
+    converged : bool
+        ``residual < 10**(5 - dps)``.
+    message : str
+    """
+
+    def __init__(self, x, residual, iterations, converged, message, dps):
+        self.x = x
+        self.residual = residual
+        self.iterations = iterations
+        self.converged = converged
+        self.message = message
+        self.dps = dps
+
+    def __repr__(self):
+        xs = ", ".join(mpmath.nstr(v, min(self.dps, 20)) for v in self.x)
+        return (f"NewtonResult(x=[{xs}], residual={mpmath.nstr(self.residual, 3)}, "
+                f"iterations={self.iterations}, converged={self.converged})")
+
+
+def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter: int = 50,
+              tol=None) -> NewtonResult:
+    """Newton's method ``x <- x - J(x)^{-1} F(x)`` in mpmath at ``dps`` digits.
+
+    Parameters
+    ----------
+    F : callable
+        ``F(x) -> sequence`` of mpmath numbers (``len(F(x)) == len(x)``).
+    J : callable
+        ``J(x) -> matrix`` (nested lists or ``mpmath.matrix``).
+    x0 : sequence
+        Starting point (floats, strings or mpmath numbers).
+    tol : optional
+        Residual target; default ``10**(5 - dps)``.
+
+    Returns
+    -------
+    NewtonResult
+        Not converged (``converged=False`` with a message) when the Jacobian is
+        singular or the iteration limit is reached; nothing is raised.
+    """
+    dps = _check_dps(dps)
+    with mpmath.workdps(dps + 10):
+        x = mpmath.matrix([mpmath.mpmathify(v) for v in x0])
+        n = x.rows
+        target = mpmath.mpf(10) ** (5 - dps) if tol is None else mpmath.mpf(tol)
+        msg = "iteration limit reached"
+        res = mpmath.inf
+        it = 0
+        for it in range(maxiter + 1):
+            Fx = mpmath.matrix(list(F(list(x))))
+            if Fx.rows != n:
+                raise ValueError(f"F returned {Fx.rows} values for {n} unknowns")
+            res = mpmath.mnorm(Fx, "inf")
+            if res < target:
+                msg = ""
+                break
+            if it == maxiter:
+                break
+            Jx = mpmath.matrix(J(list(x)))
+            try:
+                dx = mpmath.lu_solve(Jx, Fx)
+            except ZeroDivisionError:
+                msg = "singular Jacobian"
+                break
+            x = x - dx
+        conv = bool(res < target)
+        return NewtonResult([+v for v in x], +res, it, conv, msg, dps)
