@@ -1,0 +1,395 @@
+"""The continuation driver: :func:`continue_curve` and :func:`continue_both_ways`.
+
+Pseudo-arclength continuation of the solution curve of ``F(x) = 0``,
+``F: R^(n+1) -> R^n``, from a point ``x0`` near the curve:
+
+1. ``x0`` is pulled onto the curve by minimum-norm Newton (failure raises
+   :class:`~ddecont.errors.ContinuationError`, the only error raised after
+   input checking);
+2. repeat: predict ``x_p = x_k + h d`` (tangent or secant
+   :mod:`~ddecont.continuation.predictor`), correct by Newton on the bordered
+   system ``[F(x); d.(x - x_p)] = 0`` (:mod:`~ddecont.continuation.corrector`),
+   accept or reject, adapt ``h`` (:mod:`~ddecont.continuation.stepcontrol`),
+   locate events and boundary crossings on the accepted step
+   (:mod:`~ddecont.continuation.events`);
+3. stop on leaving the parameter box (``"bounds"``), on the step budget
+   (``"max_steps"``), on returning to ``x0`` (``"closed_loop"``), on a terminal
+   event or a callback request (``"completed"``), or when the corrector fails
+   at the minimum step (``"failed"``).  Whatever the end, the branch computed
+   so far is returned with its ``status`` and a ``message``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+
+from ..errors import ContinuationError
+from .branch import Branch, SpecialPoint, join
+from .corrector import bordered_newton, gauss_newton
+from .events import Event, locate_on_step
+from .linalg import SingularJacobian, as_residual, finite_difference_jacobian, tangent_vector
+from .parameters import DEFAULT_PARAMETERS, ContinuationParameters
+from .predictor import make_predictor
+from .stepcontrol import StepController
+
+__all__ = ["continue_curve", "continue_both_ways", "normalise_bounds"]
+
+
+def normalise_bounds(bounds, size: int, names=None) -> list:
+    """``[(index, lo, hi), ...]`` from a mapping ``{index or name: (lo, hi)}`` or a sequence.
+
+    A sequence has one entry per coordinate, each ``None`` or ``(lo, hi)``;
+    ``lo``/``hi`` may be ``None`` or infinite for a one-sided bound.
+    """
+    if bounds is None:
+        return []
+    if isinstance(bounds, Mapping):
+        items = list(bounds.items())
+    else:
+        items = list(enumerate(bounds))
+        if len(items) != size:
+            raise ValueError(f"bounds: got {len(items)} entries for {size} coordinates")
+    out = []
+    for key, b in items:
+        if isinstance(key, str):
+            if names is None or key not in names:
+                raise ValueError(f"bounds: unknown coordinate {key!r} (names {names})")
+            key = list(names).index(key)
+        if not isinstance(key, (int, np.integer)) or not 0 <= key < size:
+            raise ValueError(f"bounds: coordinate index {key!r} out of range 0..{size - 1}")
+        if b is None:
+            continue
+        try:
+            lo, hi = b
+        except (TypeError, ValueError):
+            raise ValueError(f"bounds for coordinate {key}: expected (lo, hi), got {b!r}") from None
+        lo = -math.inf if lo is None else float(lo)
+        hi = math.inf if hi is None else float(hi)
+        if math.isnan(lo) or math.isnan(hi) or not lo < hi:
+            raise ValueError(f"bounds for coordinate {key}: need lo < hi, got ({lo}, {hi})")
+        out.append((int(key), lo, hi))
+    return out
+
+
+def _bound_events(bounds) -> list:
+    """Terminal events ``g = x_i - hi`` and ``g = lo - x_i`` (positive outside)."""
+    evs = []
+    for i, lo, hi in bounds:
+        if math.isfinite(hi):
+            evs.append(Event(f"bounds[{i}]", lambda x, i=i, hi=hi: x[i] - hi, terminal=True))
+        if math.isfinite(lo):
+            evs.append(Event(f"bounds[{i}]", lambda x, i=i, lo=lo: lo - x[i], terminal=True))
+    return evs
+
+
+class _Recorder:
+    """Accumulates the branch while the continuation runs."""
+
+    def __init__(self, names, meta):
+        self.points, self.tangents, self.steps = [], [], []
+        self.residuals, self.iterations, self.events = [], [], []
+        self.arclength = [0.0]
+        self.names, self.meta = names, meta
+
+    def add(self, x, t, step, residual, iterations, s_total):
+        self.points.append(np.array(x, dtype=float))
+        self.tangents.append(np.array(t, dtype=float))
+        self.steps.append(float(step))
+        self.residuals.append(float(residual))
+        self.iterations.append(int(iterations))
+        self.arclength.append(s_total)
+        return len(self.points) - 1
+
+    def branch(self, status="running", message="") -> Branch:
+        m = len(self.points[0]) if self.points else 0
+        pts = np.array(self.points) if self.points else np.zeros((0, m))
+        tans = np.array(self.tangents) if self.tangents else np.zeros((0, m))
+        return Branch(pts, tans, self.steps, self.residuals, self.iterations, list(self.events),
+                      status, message, self.names, self.meta)
+
+
+def _orient(J, direction):
+    J = np.atleast_2d(np.asarray(J, dtype=float))
+    if direction is None:
+        return tangent_vector(J)
+    if np.ndim(direction) == 0:
+        sgn = float(direction)
+        if sgn not in (1.0, -1.0):
+            raise ValueError(f"direction must be +1, -1, a vector or None, got {direction!r}")
+        return sgn * tangent_vector(J)
+    ref = np.asarray(direction, dtype=float).ravel()
+    if ref.size != J.shape[1] or not np.all(np.isfinite(ref)) or not np.any(ref):
+        raise ValueError(f"direction vector must be finite, non-zero, of length {J.shape[1]}")
+    t = tangent_vector(J, reference=ref)
+    if abs(np.dot(t, ref)) < 1e-12 * np.linalg.norm(ref):
+        raise ValueError("direction vector is orthogonal to the tangent; it fixes no orientation")
+    return t
+
+
+def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=None,
+                   params: ContinuationParameters | None = None,
+                   events: Sequence[Event] = (), bounds=None, names=None,
+                   callback: Callable | None = None, checkpoint=None,
+                   meta: dict | None = None) -> Branch:
+    """Continue the curve ``F(x) = 0`` from ``x0`` by pseudo-arclength.
+
+    Parameters
+    ----------
+    F : callable
+        ``F(x) -> array (n,)`` for ``x`` in R^(n+1).
+    x0 : array_like (n+1,)
+        Start guess; corrected onto the curve first.
+    jac : callable, optional
+        Analytic Jacobian ``jac(x) -> (n, n+1)``.  Default: central finite
+        differences (:func:`~ddecont.continuation.linalg.finite_difference_jacobian`
+        with ``params.fd_step``).
+    direction : None, +1, -1 or array_like (n+1,)
+        Initial orientation: ``None`` or ``+1`` the tangent with
+        ``det([J; t]) > 0``, ``-1`` the opposite one, a vector ``r`` the
+        tangent with ``t . r > 0``.
+    params : ContinuationParameters, optional
+    events : sequence of Event
+        Test functions located along the branch (special points in ``branch.events``).
+    bounds : mapping or sequence, optional
+        Parameter box (:func:`normalise_bounds`); the crossing of its boundary is
+        located, appended as the last point (kind ``"bounds[i]"``) and ends the
+        run with status ``"bounds"``.  The start must lie inside the box.
+    names : sequence of str, optional
+        Coordinate names; ``bounds`` may then use names.
+    callback : callable, optional
+        ``callback(branch, step) -> bool``, called after every accepted step with
+        the branch so far; returning ``True`` stops (status ``"completed"``).
+    checkpoint : path, optional
+        Save the branch (JSON, atomic replace) every ``params.checkpoint_every``
+        steps, at the end, and on ``KeyboardInterrupt`` (then re-raised).
+    meta : dict, optional
+        Stored in ``branch.meta``.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    ValueError
+        Malformed input (non-finite ``x0``, wrong residual size, bad bounds,
+        start outside the box).
+    ContinuationError
+        ``x0`` cannot be corrected onto the curve, or the curve has no unique
+        tangent there.
+    """
+    p = DEFAULT_PARAMETERS if params is None else params
+    if not isinstance(p, ContinuationParameters):
+        raise ValueError(f"params must be a ContinuationParameters, got {type(p).__name__}")
+    x0 = np.asarray(x0, dtype=float).ravel()
+    if x0.size < 1 or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 must be a non-empty finite vector, got {x0.tolist()}")
+    r0 = as_residual(F, x0)
+    if r0.size != x0.size - 1:
+        raise ValueError(f"F must map R^{x0.size} to R^{x0.size - 1}, got {r0.size} components")
+    if names is not None and len(names) != x0.size:
+        raise ValueError(f"names: {len(names)} names for {x0.size} coordinates")
+    if jac is None:
+        def jac(x, _F=F, _h=p.fd_step):
+            return finite_difference_jacobian(_F, x, _h)
+        jac_kind = "finite differences"
+    else:
+        jac_kind = "analytic"
+        J0 = np.atleast_2d(np.asarray(jac(x0), dtype=float))
+        if J0.shape != (x0.size - 1, x0.size):
+            raise ValueError(f"jac must return shape {(x0.size - 1, x0.size)}, got {J0.shape}")
+    box = normalise_bounds(bounds, x0.size, names)
+    bound_events = _bound_events(box)
+    all_events = list(events) + bound_events
+    for e in events:
+        if not isinstance(e, Event):
+            raise ValueError(f"events must be Event objects, got {e!r}")
+
+    start = gauss_newton(F, jac, x0, p)
+    if not start.converged:
+        raise ContinuationError(f"start point could not be corrected onto the curve: "
+                                f"{start.message}")
+    x = start.x
+    for i, lo, hi in box:
+        if not lo <= x[i] <= hi:
+            raise ValueError(f"start point has x[{i}] = {x[i]:.6g} outside the bounds "
+                             f"[{lo:.6g}, {hi:.6g}]")
+    try:
+        t = _orient(jac(x), direction)
+    except SingularJacobian as exc:
+        raise ContinuationError(f"no unique tangent at the start point: {exc}") from None
+
+    meta = dict(meta or {})
+    meta.setdefault("jacobian", jac_kind)
+    meta.setdefault("predictor", p.predictor)
+    rec = _Recorder(None if names is None else tuple(names), meta)
+    rec.add(x, t, 0.0, start.residual, start.iterations, 0.0)
+    x_start, t_start = x.copy(), t.copy()
+    g = [e(x, t) for e in all_events]
+    g_start = list(g)
+
+    predictor = make_predictor(p.predictor)
+    control = StepController(p)
+    h = p.h_initial
+    x_prev = None
+    s_total = 0.0
+    accepted = 0
+    status, message = "max_steps", f"step budget of {p.max_steps} steps used"
+
+    def save():
+        if checkpoint is not None:
+            rec.branch("running", f"checkpoint after {accepted} steps").save(checkpoint)
+
+    try:
+        while accepted < p.max_steps:
+            x_pred, d = predictor.predict(x, t, h, x_prev)
+            res = bordered_newton(F, jac, x_pred, d, p, h=h)
+            reason = None
+            if not res.converged:
+                reason = res.message
+            else:
+                try:
+                    t_new = tangent_vector(jac(res.x), reference=t)
+                except SingularJacobian as exc:
+                    reason = f"singular Jacobian: {exc}"
+                else:
+                    cosang = float(np.clip(np.dot(t, t_new), -1, 1))
+                    corr = float(np.linalg.norm(res.x - x_pred))
+                    if math.acos(cosang) > p.max_angle:
+                        reason = f"tangent turned by {math.acos(cosang):.3g} rad"
+                    elif corr > p.max_correction * h:
+                        reason = f"correction {corr:.3g} larger than {p.max_correction} * h"
+            if reason is not None:
+                h_new = control.after_reject(h)
+                if h_new is None:
+                    status = "failed"
+                    message = (f"corrector failed at the minimum step h_min={p.h_min:g} near "
+                               f"x={x.tolist()} after {accepted} steps: {reason}")
+                    break
+                h = h_new
+                continue
+
+            x_new, s_end = res.x, h
+            g_new = [e(x_new, t_new) for e in all_events]
+            closing = False
+            if accepted + 1 >= p.closed_loop_min_steps:
+                seg = x_new - x
+                u = float(np.dot(x_start - x, seg) / max(np.dot(seg, seg), 1e-300))
+                dist = float(np.linalg.norm(x + min(max(u, 0.0), 1.0) * seg - x_start))
+                if -1e-12 <= u <= 1 + 1e-12 and dist <= p.closed_loop_tol * h \
+                        and np.dot(t_new, t_start) > 0:
+                    closing = True
+                    x_new, t_new = x_start.copy(), t_start.copy()
+                    s_end = float(np.dot(d, x_start - x))
+                    g_new = list(g_start)
+
+            found = []
+            for k, e in enumerate(all_events):
+                g0, g1 = g[k], g_new[k]
+                is_bound = k >= len(events)
+                if is_bound:
+                    crossed = g1 > 0
+                else:  # a zero at the previous point was recorded there already
+                    crossed = g0 != 0 and (g0 * g1 < 0 or g1 == 0)
+                    if closing and g1 == 0:
+                        crossed = False  # a zero at the start point is the start itself
+                if not crossed:
+                    continue
+                if g1 == 0:
+                    found.append((s_end, x_new, t_new, 0.0, res.residual, res.iterations, True,
+                                  "zero at step end", e))
+                    continue
+                if is_bound and g0 >= 0:
+                    found.append((0.0, x, t, g0, rec.residuals[-1], 0, True,
+                                  "start on boundary", e))
+                    continue
+                s, xe, te, ve, re, ie, ok, msg = locate_on_step(
+                    F, jac, lambda xx, tt, e=e: e(xx, tt), x, t, g0, x_new, t_new, g1, d,
+                    s_end, p)
+                found.append((s, xe, te, ve, re, ie, ok, msg, e))
+            found.sort(key=lambda f: f[0])
+
+            def record(idx, item):
+                s, xe, te, ve, re, ie, ok, msg, e = item
+                data = {"located": ok, "message": msg}
+                if e.classify is not None:
+                    data.update(e.classify(xe, te))
+                rec.events.append(SpecialPoint(e.kind, idx, xe, ve, te, s_total + s, data))
+
+            stop = None
+            s_prev = 0.0
+            at_end = []
+            for item in found:
+                s, xe, te, ve, re, ie, ok, msg, e = item
+                if s >= s_end:
+                    at_end.append(item)
+                else:
+                    if s <= 0:
+                        idx = len(rec.points) - 1
+                    else:
+                        idx = rec.add(xe, te, s - s_prev, re, ie, s_total + s)
+                        s_prev = s
+                    record(idx, item)
+                if e.terminal:
+                    stop = item
+                    break
+            if stop is None or stop[0] >= s_end:
+                idx = rec.add(x_new, t_new, s_end - s_prev, res.residual, res.iterations,
+                              s_total + s_end)
+                for item in at_end:
+                    record(idx, item)
+            accepted += 1
+            if stop is not None:
+                s, xe, e = stop[0], stop[1], stop[8]
+                s_total += s
+                if e.kind.startswith("bounds"):
+                    i = int(e.kind[7:-1])
+                    status = "bounds"
+                    message = f"left the parameter box at x[{i}] = {xe[i]:.12g}"
+                else:
+                    status, message = "completed", f"terminal event {e.kind!r}"
+                break
+            s_total += s_end
+            if closing:
+                status = "closed_loop"
+                message = (f"returned to the start point after {accepted} steps "
+                           f"(arclength {s_total:.6g})")
+                break
+            x_prev, x, t, g = x, x_new, t_new, g_new
+            h = control.after_accept(h, res.iterations)
+            if callback is not None and callback(rec.branch("running"), accepted):
+                status, message = "completed", f"stopped by callback after {accepted} steps"
+                break
+            if checkpoint is not None and accepted % p.checkpoint_every == 0:
+                save()
+    except KeyboardInterrupt:
+        save()
+        raise
+    branch = rec.branch(status, message)
+    if checkpoint is not None:
+        branch.save(checkpoint)
+    return branch
+
+
+def continue_both_ways(F: Callable, x0, *, direction=None, **kw) -> Branch:
+    """Continue from ``x0`` in both directions and join the halves into one branch.
+
+    The backward half (``-direction``) is reversed and the forward half
+    appended (:func:`~ddecont.continuation.branch.join`); ``branch.meta``
+    records ``start_index`` (where ``x0``'s corrected point sits) and both
+    halves' statuses.  A closed loop found by the forward half is returned as
+    it is (the backward half would retrace it).  Keywords as :func:`continue_curve`
+    (a ``checkpoint`` path is used for the forward half, with ``.backward``
+    appended for the other).
+    """
+    ckpt = kw.pop("checkpoint", None)
+    fwd = continue_curve(F, x0, direction=direction, checkpoint=ckpt, **kw)
+    if fwd.status == "closed_loop":
+        return fwd
+    back_dir = -fwd.tangents[0]
+    bwd = continue_curve(F, fwd.points[0], direction=back_dir,
+                         checkpoint=None if ckpt is None else f"{ckpt}.backward", **kw)
+    return join(bwd, fwd)

@@ -1,0 +1,123 @@
+"""Events along a branch: test functions whose sign change marks a special point.
+
+An :class:`Event` wraps a scalar test function ``g(x)`` (or ``g(x, t)`` with
+the oriented unit tangent ``t``, for turning points).  After every accepted
+step ``x_k -> x_{k+1}`` of pseudo-arclength ``h`` along the predictor
+direction ``d``, a sign change ``g(x_k) g(x_{k+1}) < 0`` is located on the
+curve: with ``c(s)`` the point of the curve on the hyperplane
+``d . (x - x_k - s d) = 0`` (found by the bordered Newton corrector started
+from the chord ``x_k + (s/h)(x_{k+1} - x_k)``, which lies on that hyperplane),
+``phi(s) = g(c(s), t(c(s)))`` is solved for ``s`` in ``[0, h]`` by Brent's
+method (secant / inverse-quadratic steps safeguarded by bisection) to
+``event_tol`` in ``s``.  The located point is therefore on the curve to the
+corrector's tolerance, not merely interpolated.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .corrector import bordered_newton
+from .linalg import SingularJacobian, tangent_vector
+
+__all__ = ["Event", "turning_point_event", "locate_on_step"]
+
+
+class Event:
+    """A test function whose sign change along the branch is a special point.
+
+    Parameters
+    ----------
+    kind : str
+        Label recorded in the :class:`~ddecont.continuation.branch.SpecialPoint`.
+    function : callable
+        ``g(x) -> float``, or ``g(x, t) -> float`` when ``uses_tangent``.
+    uses_tangent : bool
+        Pass the oriented unit tangent as the second argument.
+    terminal : bool
+        Stop the continuation at the first located zero (status
+        ``"completed"``).
+    classify : callable, optional
+        ``classify(x, t) -> dict`` of extra data recorded with the point.
+    """
+
+    def __init__(self, kind: str, function: Callable, *, uses_tangent: bool = False,
+                 terminal: bool = False, classify: Callable | None = None):
+        if not callable(function):
+            raise ValueError(f"event {kind!r}: function must be callable")
+        self.kind = str(kind)
+        self.function = function
+        self.uses_tangent = bool(uses_tangent)
+        self.terminal = bool(terminal)
+        self.classify = classify
+
+    def __call__(self, x, t) -> float:
+        v = self.function(x, t) if self.uses_tangent else self.function(x)
+        return float(np.real(v))
+
+    def __repr__(self):
+        flags = ", terminal" if self.terminal else ""
+        return f"Event({self.kind!r}{flags})"
+
+
+def turning_point_event(index: int, name: str | None = None) -> Event:
+    """Turning point (fold of the curve) in coordinate ``index``: ``g = t[index]``.
+
+    At a turning point with respect to ``x[index]`` the tangent is orthogonal
+    to that axis, so the tangent component changes sign there.
+    """
+    label = name if name is not None else str(index)
+    return Event(f"turning_point[{label}]", lambda x, t: t[index], uses_tangent=True)
+
+
+def locate_on_step(F, jac, fn: Callable[[np.ndarray, np.ndarray], float], x0, t0, g0, x1, t1,
+                   g1, d, h, params):
+    """Locate the zero of ``fn(c(s), t(c(s)))`` for ``s`` in ``(0, h)`` (see module docstring).
+
+    Returns ``(s, x, t, value, residual, iterations, located, message)``.  When
+    the corrector fails inside the bracket the nearer end point is returned
+    with ``located=False`` and the reason in ``message``.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    cache = {}
+
+    def point(s):
+        if s in cache:
+            return cache[s]
+        if s <= 0:
+            out = (x0, t0, g0, 0.0, 0)
+        elif s >= h:
+            out = (x1, t1, g1, 0.0, 0)
+        else:
+            x_pred = x0 + s * d
+            x_start = x0 + (s / h) * (x1 - x0)
+            res = bordered_newton(F, jac, x_pred, d, params, h=h, x_start=x_start)
+            if not res.converged:
+                raise _LocateFailure(f"corrector failed at s={s:.6g}: {res.message}")
+            try:
+                t = tangent_vector(res.jacobian if res.jacobian is not None else jac(res.x),
+                                   reference=d)
+            except SingularJacobian as exc:
+                raise _LocateFailure(f"singular Jacobian at s={s:.6g}: {exc}") from None
+            out = (res.x, t, fn(res.x, t), res.residual, res.iterations)
+        cache[s] = out
+        return out
+
+    try:
+        s = brentq(lambda s: point(s)[2], 0.0, h, xtol=params.event_tol, rtol=4 * np.finfo(float).eps,
+                   maxiter=params.event_max_iterations)
+        x, t, v, r, it = point(s)
+        # Newton's Jacobian is from the last-but-one iterate; recompute the tangent there
+        t = tangent_vector(jac(x), reference=d)
+        return s, x, t, fn(x, t), r, it, True, "located"
+    except (_LocateFailure, RuntimeError, ValueError, SingularJacobian) as exc:
+        near0 = abs(g0) <= abs(g1)
+        x, t, v = (x0, t0, g0) if near0 else (x1, t1, g1)
+        return (0.0 if near0 else h), x, t, v, np.nan, 0, False, f"not located: {exc}"
+
+
+class _LocateFailure(Exception):
+    pass

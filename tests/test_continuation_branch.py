@@ -1,0 +1,113 @@
+"""Branch result: JSON round trip, save/load, checkpointing, callback, repr, plot."""
+
+import json
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+from ddecont.continuation import (Branch, ContinuationParameters, Event, SpecialPoint,  # noqa: E402
+                                  continue_curve, turning_point_event)
+
+F = lambda x: [x[0] ** 2 + x[1] ** 2 - 1]  # noqa: E731
+J = lambda x: [[2 * x[0], 2 * x[1]]]  # noqa: E731
+
+
+@pytest.fixture(scope="module")
+def branch():
+    return continue_curve(F, [0.6, 0.8], jac=J, names=("x", "y"), meta={"model": "circle"},
+                          events=[turning_point_event(0)])
+
+
+def test_json_round_trip_is_exact(branch):
+    text = branch.to_json()
+    back = Branch.from_json(text)
+    assert back == branch
+    np.testing.assert_array_equal(back.points, branch.points)  # bit-exact floats
+    np.testing.assert_array_equal(back.tangents, branch.tangents)
+    np.testing.assert_array_equal(back.steps, branch.steps)
+    np.testing.assert_array_equal(back.iterations, branch.iterations)
+    assert back.status == branch.status and back.message == branch.message
+    assert back.names == ("x", "y") and back.meta["model"] == "circle"
+    assert [e.kind for e in back.events] == [e.kind for e in branch.events]
+    np.testing.assert_array_equal(back.events[0].point, branch.events[0].point)
+    json.loads(text)  # plain JSON
+
+
+def test_save_load(tmp_path, branch):
+    p = tmp_path / "b.json"
+    branch.save(p)
+    assert Branch.load(p) == branch
+
+
+def test_from_json_rejects_other_formats():
+    with pytest.raises(ValueError, match="not a ddecont Branch"):
+        Branch.from_json('{"format": "other"}')
+
+
+def test_repr_and_column(branch):
+    r = repr(branch)
+    assert "closed_loop" in r and "turning_point[0] x2" in r and "names=['x', 'y']" in r
+    np.testing.assert_array_equal(branch.column("y"), branch.points[:, 1])
+    with pytest.raises(ValueError, match="unknown coordinate"):
+        branch.column("z")
+    assert "SpecialPoint('turning_point[0]'" in repr(branch.events[0])
+
+
+def test_plot_draws_the_points(branch):
+    ax = branch.plot(x="x", y="y")
+    line = ax.get_lines()[0]
+    np.testing.assert_array_equal(line.get_xdata(), branch.points[:, 0])
+    assert ax.get_xlabel() == "x"
+
+
+def test_arclength_of_circle_is_two_pi(branch):
+    # the polyline's chord length underestimates 2 pi by O(h^2)
+    s = branch.arclength()[-1]
+    h = branch.steps.max()
+    assert 2 * np.pi * (1 - h ** 2 / 24) - 1e-9 <= s <= 2 * np.pi
+
+
+def test_checkpoint_survives_interruption(tmp_path):
+    path = tmp_path / "ckpt.json"
+    calls = []
+
+    def cb(b, step):
+        calls.append(len(b))
+        if step == 25:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        continue_curve(F, [0.6, 0.8], jac=J, callback=cb, checkpoint=path,
+                       params=ContinuationParameters(checkpoint_every=10, h_max=0.05))
+    saved = Branch.load(path)
+    assert saved.status == "running"
+    assert len(saved) == calls[-1] == 26  # every accepted point up to the interruption
+    assert np.max(np.abs(np.hypot(*saved.points.T) - 1)) < 1e-10
+    # resuming from the last point carries on along the same orientation
+    rest = continue_curve(F, saved.points[-1], jac=J, direction=saved.tangents[-1],
+                          params=ContinuationParameters(max_steps=3))
+    assert rest.tangents[0] @ saved.tangents[-1] > 0.99
+
+
+def test_callback_stop_and_final_checkpoint(tmp_path):
+    path = tmp_path / "c.json"
+    b = continue_curve(F, [0.6, 0.8], jac=J, callback=lambda br, k: k >= 5, checkpoint=path)
+    assert b.status == "completed" and "callback" in b.message and len(b) == 6
+    assert Branch.load(path) == b
+
+
+def test_terminal_event_stops_there():
+    # stop where x = -0.5 going counter-clockwise from (0.6, 0.8): (-0.5, sqrt(3)/2)
+    ev = Event("x=-0.5", lambda x: x[0] + 0.5, terminal=True)
+    b = continue_curve(F, [0.6, 0.8], jac=J, events=[ev])
+    assert b.status == "completed"
+    np.testing.assert_allclose(b.points[-1], [-0.5, np.sqrt(3) / 2], atol=1e-10)
+    assert b.events[-1].index == len(b) - 1
+
+
+def test_special_point_dict_round_trip():
+    sp = SpecialPoint("bt", 3, [1.0, 2.0], 1e-14, [0.0, 1.0], 0.5, {"omega": 0.0})
+    assert SpecialPoint.from_dict(sp.to_dict()) == sp
