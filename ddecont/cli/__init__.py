@@ -20,6 +20,8 @@ from ..errors import DdecontError
 # Modules under ddecont.cli that register a subcommand, in the order shown by --help.
 SUBCOMMANDS = [
     "derive",
+    "simulate",
+    "plot_sim",
 ]
 
 

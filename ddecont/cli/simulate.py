@@ -1,0 +1,98 @@
+"""``ddecont simulate``: one run of the swarm, Eq. (1), from a named state.
+
+Prints a short summary (or, with ``--json``, exactly one JSON object) on stdout; progress goes to
+stderr.  ``--out FILE`` writes observables and snapshots (NPZ) for ``ddecont plot-sim``.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ._common import add_swarm_params, emit_json, swarm_params
+
+STATE_CHOICES = ("ring", "ring-split", "rotating", "random")
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "simulate", help="simulate the delay-coupled swarm (Eq. 1) from a ring/rotating/random state",
+        description="Integrate Eq. (1) (RK4, dt = tau/K, Hermite history) from a perturbed ring "
+                    "(Eq. 7), split ring, rotating state (Eqs. 8-9) or random swarm, and report "
+                    "the growth rate and spectral peak of the perturbation and the final state.")
+    p.add_argument("--state", required=True, choices=STATE_CHOICES, help="initial state")
+    add_swarm_params(p)
+    p.add_argument("--N", required=True, help="number of agents (>= 2)")
+    p.add_argument("--t-end", required=True, dest="t_end", help="final time (> 0)")
+    p.add_argument("--dt", default=None, help="time step (rounded down to tau/K, K integer)")
+    p.add_argument("--K", default=None, help="steps per delay (dt = tau/K); alternative to --dt")
+    p.add_argument("--seed", default="0", help="random seed (default 0)")
+    p.add_argument("--noise", default="0", help="noise intensity D (<xi xi> = 2 D delta), default 0")
+    p.add_argument("--mean-field", action="store_true",
+                   help="N >> 1 form a [Rcm(t-tau) - r_i] instead of the exact j != i sum")
+    p.add_argument("--record-every", default=None, dest="record_every",
+                   help="steps between observable records (default: about 0.1 time units)")
+    p.add_argument("--snapshots", default="5", help="number of snapshots saved with --out")
+    p.add_argument("--out", default=None, help="write observables and snapshots to this NPZ file")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    p.set_defaults(func=run)
+
+
+def _int_or_none(name, text):
+    if text is None:
+        return None
+    try:
+        f = float(text)
+    except ValueError:
+        raise ValueError(f"parameter {name!r} must be an integer, got {text!r}") from None
+    if not f.is_integer():
+        raise ValueError(f"parameter {name!r} must be an integer, got {text!r}")
+    return int(f)
+
+
+def run(args) -> int:
+    from ..simulate import simulate
+
+    params = swarm_params(args)
+    bar = None
+    progress = None
+    if not args.no_progress and sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=1, desc="simulate", unit="step", file=sys.stderr)
+
+        def progress(done, total):
+            bar.total = total
+            bar.n = done
+            bar.refresh()
+    try:
+        res = simulate(args.state, a=params["a"], tau=params["tau"],
+                       N=_int_or_none("N", args.N), t_end=args.t_end,
+                       dt=args.dt, K=_int_or_none("K", args.K), seed=_int_or_none("seed", args.seed),
+                       noise=args.noise, mean_field=args.mean_field, m=params["m"],
+                       alpha=params["alpha"], beta=params["beta"],
+                       record_every=_int_or_none("record_every", args.record_every),
+                       snapshots=_int_or_none("snapshots", args.snapshots), progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.out:
+        res.save(args.out)
+        print(f"ddecont simulate: wrote {args.out}", file=sys.stderr)
+    if res.diverged:
+        print("ddecont simulate: warning: the state stopped being finite; run cut short "
+              "(try a smaller --dt)", file=sys.stderr)
+    if args.json:
+        out = res.to_json()
+        out.update(out.pop("parameters"))
+        emit_json(out)
+    else:
+        p = res.parameters
+        print(f"state {p['state']}  a={p['a']:g} tau={p['tau']:g} N={p['N']} t_end={p['t_end']:g} "
+              f"dt={p['dt']:.6g} ({p['form']})")
+        print(f"growth rate     {res.growth_rate:.6g} +/- {res.growth_rate_stderr:.2g} "
+              f"(fit over t in [{res.growth.window[0]:.6g}, {res.growth.window[1]:.6g}])")
+        print(f"peak frequency  {res.peak_frequency:.6g} rad/time (lab frame)")
+        print(f"final state     {res.final_state}")
+        print(f"speed           {res.agent_steps_per_second:.3g} agent-steps/s")
+    return 0

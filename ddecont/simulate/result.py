@@ -1,0 +1,227 @@
+"""The result of one swarm simulation: :class:`SimulationResult`."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from .kernel import OBSERVABLE_COLUMNS
+from .observables import GrowthFit
+
+__all__ = ["SimulationResult", "to_jsonable"]
+
+
+def to_jsonable(obj):
+    """numpy scalars/arrays -> Python, non-finite floats -> None (strict JSON)."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return _f(obj)
+    return obj
+
+
+def _f(x):
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+class SimulationResult:
+    """Outcome of :func:`ddecont.simulate.simulate`.
+
+    Attributes
+    ----------
+    parameters : dict
+        Everything the run used (state, a, tau, N, t_end, dt, K, steps, seed, noise, mean_field,
+        m, alpha, beta, record_every, form).
+    times : ndarray
+        Record times.
+    observables : dict of ndarray
+        Columns of :data:`ddecont.simulate.kernel.OBSERVABLE_COLUMNS` (``t`` included).
+    snapshots : dict
+        ``{"t": (S,), "state": (S, 4, N)}``, rows ``(x, y, u, v)``.
+    growth : GrowthFit
+        Log-linear fit of the perturbation amplitude over the linear phase (ring: centre-of-mass
+        speed ``|V|``; rotating: spread ``sqrt(<|r_i - R|^2>)``); nan for the random state.
+    growth_rate, growth_rate_stderr : float
+    peak_frequency : float
+        Spectral peak (rad per unit time, lab frame, counter-clockwise positive) over the fit
+        window: of ``X + iY`` for the rings (paper: ``omega_c = omega* - sqrt(a/m)``), of
+        ``|r_j| - <|r_k|>`` for a random agent ``j`` for the rotating state (non-negative).
+    final_state : str
+        ``'ring'``, ``'rotating'`` or ``'other'`` (see :func:`~ddecont.simulate.observables.classify`).
+    order_parameters : dict
+        Medians over the final tenth of the run.
+    final_configuration : ndarray (4, N)
+    agent_steps_per_second : float
+        ``N * steps / (time spent in the compiled kernel)``.
+    diverged : bool
+        The state stopped being finite (the run was cut short).
+    """
+
+    def __init__(self, *, parameters, observables, snapshots, growth, peak_frequency,
+                 final_state, order_parameters, final_configuration, agent_steps_per_second,
+                 wall_time, diverged=False, initial_info=None, history_bytes=0):
+        self.parameters = dict(parameters)
+        self.observables = {k: np.asarray(v) for k, v in observables.items()}
+        self.snapshots = {"t": np.asarray(snapshots["t"], dtype=float),
+                          "state": np.asarray(snapshots["state"], dtype=float)}
+        self.growth = growth
+        self.peak_frequency = float(peak_frequency)
+        self.final_state = str(final_state)
+        self.order_parameters = dict(order_parameters)
+        self.final_configuration = np.asarray(final_configuration, dtype=float)
+        self.agent_steps_per_second = float(agent_steps_per_second)
+        self.wall_time = float(wall_time)
+        self.diverged = bool(diverged)
+        self.initial_info = dict(initial_info or {})
+        self.history_bytes = int(history_bytes)
+
+    @property
+    def times(self):
+        return self.observables["t"]
+
+    @property
+    def growth_rate(self) -> float:
+        return self.growth.rate
+
+    @property
+    def growth_rate_stderr(self) -> float:
+        return self.growth.stderr
+
+    def __repr__(self):
+        p = self.parameters
+        return (f"SimulationResult(state={p.get('state')!r}, a={p.get('a')}, tau={p.get('tau')}, "
+                f"N={p.get('N')}, t_end={p.get('t_end')}, form={p.get('form')!r}, "
+                f"final_state={self.final_state!r}, growth_rate={self.growth_rate:.6g} "
+                f"+/- {self.growth_rate_stderr:.2g}, peak_frequency={self.peak_frequency:.6g}, "
+                f"agent_steps_per_second={self.agent_steps_per_second:.3g})")
+
+    # ------------------------------------------------------------------ serialisation
+    def to_json(self) -> dict:
+        """JSON-serialisable summary (no per-record arrays)."""
+        return {
+            "growth_rate": _f(self.growth_rate),
+            "growth_rate_stderr": _f(self.growth_rate_stderr),
+            "growth_window": [_f(x) for x in self.growth.window],
+            "peak_frequency": _f(self.peak_frequency),
+            "final_state": self.final_state,
+            "agent_steps_per_second": _f(self.agent_steps_per_second),
+            "wall_time": _f(self.wall_time),
+            "diverged": self.diverged,
+            "order_parameters": {k: (_f(v) if not isinstance(v, list) else [_f(x) for x in v])
+                                 for k, v in self.order_parameters.items()},
+            "parameters": to_jsonable(self.parameters),
+            "initial_state": to_jsonable(self.initial_info),
+        }
+
+    def save(self, path) -> None:
+        """Write observables, snapshots and metadata to an NPZ file (no pickles)."""
+        meta = self.to_json()
+        meta["growth"] = self.growth.to_json()
+        arrays = {f"obs_{k}": v for k, v in self.observables.items()}
+        np.savez_compressed(path, meta=np.array(json.dumps(meta)),
+                            snap_t=self.snapshots["t"], snap_state=self.snapshots["state"],
+                            final_configuration=self.final_configuration, **arrays)
+
+    @classmethod
+    def load(cls, path) -> "SimulationResult":
+        """Read a file written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as z:
+            if "meta" not in z.files:
+                raise ValueError(f"{path}: not a ddecont simulation file (no 'meta' entry)")
+            meta = json.loads(str(z["meta"]))
+            obs = {k[4:]: z[k] for k in z.files if k.startswith("obs_")}
+            snaps = {"t": z["snap_t"], "state": z["snap_state"]}
+            final = z["final_configuration"]
+        g = meta.get("growth", {})
+        nan = math.nan
+        growth = GrowthFit(g.get("rate") if g.get("rate") is not None else nan,
+                           g.get("stderr") if g.get("stderr") is not None else nan,
+                           [w if w is not None else nan for w in g.get("window", [nan, nan])],
+                           g.get("npoints", 0))
+        pk = meta.get("peak_frequency")
+        asps = meta.get("agent_steps_per_second")
+        return cls(parameters=meta["parameters"], observables=obs, snapshots=snaps,
+                   growth=growth, peak_frequency=nan if pk is None else pk,
+                   final_state=meta["final_state"], order_parameters=meta["order_parameters"],
+                   final_configuration=final,
+                   agent_steps_per_second=nan if asps is None else asps,
+                   wall_time=meta.get("wall_time") or nan, diverged=meta.get("diverged", False),
+                   initial_info=meta.get("initial_state"))
+
+    # ------------------------------------------------------------------ pictures
+    def plot(self, ax=None):
+        """Time series of the order parameters (polarization, milling, relative dispersion) and of
+        the perturbation amplitude (log scale, fit window shaded).  Returns the axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(7, 4))
+        o = self.observables
+        t = o["t"]
+        rel = np.where(o["mean_radius"] > 0, o["radius_dispersion"] /
+                       np.where(o["mean_radius"] > 0, o["mean_radius"], 1), 0)
+        ax.plot(t, o["polarization"], label="polarization |V|/<|v|>")
+        ax.plot(t, o["milling"], label="milling index")
+        ax.plot(t, rel, label="radius dispersion / mean radius")
+        ax.set_xlabel("t")
+        ax.set_ylim(-0.05, 1.05)
+        ax2 = ax.twinx()
+        amp = self._amplitude()
+        if amp is not None:
+            with np.errstate(divide="ignore"):
+                ax2.semilogy(t, amp, color="k", lw=0.8, alpha=0.6, label="perturbation amplitude")
+            w0, w1 = self.growth.window
+            if math.isfinite(w0) and math.isfinite(w1):
+                ax.axvspan(w0, w1, color="0.85", zorder=-1)
+            ax2.set_ylabel("perturbation amplitude")
+        ax.legend(loc="center right", fontsize=8)
+        ax.set_title(f"{self.parameters.get('state')}: final state {self.final_state}, "
+                     f"growth rate {self.growth_rate:.4g}", fontsize=9)
+        return ax
+
+    def _amplitude(self):
+        kind = self.parameters.get("state")
+        o = self.observables
+        if kind in ("ring", "ring-split"):
+            return np.hypot(o["VX"], o["VY"])
+        if kind == "rotating":
+            return o["spread"]
+        return None
+
+    def plot_snapshot(self, index=-1, ax=None, arrow_scale=None):
+        """Snapshot in the x-y plane as in the paper's Fig. 1b: agents as red circles, velocities
+        as blue arrows.  Returns the axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(4, 4))
+        s = self.snapshots["state"][index]
+        t = self.snapshots["t"][index]
+        x, y, u, v = s
+        span = max(np.ptp(x), np.ptp(y), 1e-12)
+        speed = np.hypot(u, v).max() or 1.0
+        sc = arrow_scale if arrow_scale is not None else 0.25 * span / speed
+        ax.quiver(x, y, u * sc, v * sc, angles="xy", scale_units="xy", scale=1.0, color="blue",
+                  width=0.004, zorder=1)
+        ax.scatter(x, y, s=18, facecolors="none", edgecolors="red", zorder=2)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.set_title(f"t = {t:.6g}", fontsize=9)
+        return ax
+
+
+def observables_from_table(table) -> dict:
+    """Split a recorded ``(rows, NCOL)`` table into named columns."""
+    return {name: table[:, k].copy() for k, name in enumerate(OBSERVABLE_COLUMNS)}
