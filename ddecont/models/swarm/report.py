@@ -1,0 +1,114 @@
+"""User-facing summary of one derived family: what ``ddecont derive`` prints.
+
+The Python API mirrors the CLI: :func:`derive` returns a :class:`DerivedFamily`
+with ``to_dict()`` (the JSON contract of ``ddecont derive --json``),
+``to_json()``, ``text()`` and ``latex()``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from .characteristic import FAMILIES, symbolic_family
+
+__all__ = ["DerivedFamily", "derive", "DEFAULT_FAMILY"]
+
+#: The family ``ddecont derive`` shows when none is named.
+DEFAULT_FAMILY = {"ring": "first-harmonic", "rotating": "nonhomogeneous"}
+
+
+@dataclass
+class DerivedFamily:
+    """A characteristic function with its neutral roots and, for the rotating state, Eqs. (8)-(9).
+
+    Attributes
+    ----------
+    state, family : str
+    characteristic : sympy.Expr
+        ``f(lam)`` in ``lam, a, tau, m, alpha, beta`` (and ``Omega, R`` for the
+        rotating state); ``f = 0`` is the characteristic equation.
+    neutral_roots : list of NeutralRoot
+    equations : list of sympy.Eq
+        State relations (rotating state only): Eq. (8) and Eq. (9).
+    """
+
+    state: str
+    family: str
+    characteristic: sp.Expr
+    neutral_roots: list
+    equations: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        out = {"state": self.state, "family": self.family,
+               "description": FAMILIES[(self.state, self.family)],
+               "characteristic": str(self.characteristic),
+               "neutral_roots": [str(n.value) for n in self.neutral_roots],
+               "neutral_root_details": [n.to_dict() for n in self.neutral_roots]}
+        if self.state == "rotating":
+            out["equations"] = [f"{e.lhs} - ({e.rhs})" if e.rhs != 0 else str(e.lhs)
+                                for e in self.equations]
+        return out
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2)
+
+    def text(self) -> str:
+        lines = [f"{self.state} state, {self.family}: {FAMILIES[(self.state, self.family)]}",
+                 "characteristic equation f(lam) = 0 with", f"  f(lam) = {self.characteristic}"]
+        if self.neutral_roots:
+            lines.append("neutral (symmetry) roots, divided out by the numerics:")
+            lines += [f"  lam = {n.value}  (multiplicity {n.multiplicity}; {n.reason})"
+                      for n in self.neutral_roots]
+        else:
+            lines.append("neutral (symmetry) roots: none")
+        if self.equations:
+            lines.append("state relations (Eqs. 8-9):")
+            lines += [f"  {e.lhs} = {e.rhs}" for e in self.equations]
+        return "\n".join(lines)
+
+    def latex(self) -> str:
+        lines = [f"% {self.state} state, {self.family}",
+                 f"f(\\lambda) = {sp.latex(self.characteristic)} = 0"]
+        lines += [f"\\lambda_{{\\mathrm{{neutral}}}} = {sp.latex(n.value)}" for n in self.neutral_roots]
+        lines += [sp.latex(e) for e in self.equations]
+        return "\n".join(lines).replace("lam", "\\lambda")
+
+    def __repr__(self) -> str:
+        return (f"DerivedFamily(state={self.state!r}, family={self.family!r}, "
+                f"neutral_roots={[str(n.value) for n in self.neutral_roots]})")
+
+
+def _state_equations() -> list:
+    from . import derivation as d
+
+    rel = d.rotating_state_relations()
+    plain = {s: sp.Symbol(s.name) for s in rel["R2"].free_symbols | rel["omega_equation"].free_symbols}
+    omega_eq = -rel["omega_equation"]  # m Omega^2 - a (1 - cos(Omega tau)), the sign of Eq. (8)
+    R = sp.Symbol("R")
+    return [sp.Eq(sp.expand(omega_eq).subs(plain), 0), sp.Eq(R**2, rel["R2"].subs(plain))]
+
+
+def derive(state: str, family: str | None = None) -> DerivedFamily:
+    """Derive (or load from the cache) one family's characteristic function.
+
+    Parameters
+    ----------
+    state : {"ring", "rotating"}
+    family : str, optional
+        ``first-harmonic`` or ``other-harmonics`` (ring); ``nonhomogeneous``
+        or ``homogeneous`` (rotating).  Default: the stability-deciding one
+        the paper studies (:data:`DEFAULT_FAMILY`).
+    """
+    if state not in DEFAULT_FAMILY:
+        raise ValueError(f"state must be 'ring' or 'rotating', got {state!r}")
+    family = family or DEFAULT_FAMILY[state]
+    if (state, family) not in FAMILIES:
+        valid = [f for s, f in FAMILIES if s == state]
+        raise ValueError(f"family {family!r} does not exist for the {state} state; "
+                         f"choose from {valid}")
+    sym = symbolic_family(state, family)
+    eqs = _state_equations() if state == "rotating" else []
+    return DerivedFamily(state, family, sym["display"], list(sym["neutral"]), eqs)
