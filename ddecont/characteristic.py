@@ -300,7 +300,34 @@ class CharacteristicFunction:
         vals = [mpmath.mpmathify(v) for v in self.param_values(params, check=False)]
         return self._mp_dp[name](mpmath.mpmathify(lam), *vals)
 
+    # ------------------------------------------------- unchecked positional fast path
+    def values(self, **params) -> tuple:
+        """Checked positional parameter tuple for the ``fast_*`` methods."""
+        return self.param_values(params)
+
+    def fast(self, lam, values: tuple):
+        """``f`` without argument checking: ``values`` from :meth:`values` (hot loops only)."""
+        return self._f(lam, *values)
+
+    def fast_dlam(self, lam, values: tuple):
+        """``df/dlam`` without argument checking."""
+        return self._df(lam, *values)
+
+    def fast_dparam(self, name: str, lam, values: tuple):
+        """``df/dp`` without argument checking."""
+        return self._dp[name](lam, *values)
+
+    def fast_dlam_dparam(self, name: str, lam, values: tuple):
+        """``d^2 f/(dlam dp)`` without argument checking."""
+        return self._dlam_dp[name](lam, *values)
+
     # ------------------------------------------------------------ neutral roots
+    def neutral_arrays(self, **params) -> list[tuple[np.ndarray, int]]:
+        """Neutral roots for array-valued parameters: ``[(complex ndarray, multiplicity), ...]``."""
+        vals = [np.asarray(v, dtype=float) for v in self.param_values(params, check=False)]
+        return [(np.asarray(fn(*vals), dtype=complex) + np.zeros(np.broadcast(*vals).shape), k)
+                for fn, k in self._neutral_num]
+
     def neutral(self, **params) -> list[tuple[complex, int]]:
         """Numeric neutral roots ``[(lam_n, multiplicity), ...]`` at these parameters."""
         vals = self.param_values(params)
