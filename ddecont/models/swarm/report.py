@@ -33,6 +33,8 @@ class DerivedFamily:
     neutral_roots : list of NeutralRoot
     equations : list of sympy.Eq
         State relations (rotating state only): Eq. (8) and Eq. (9).
+    reduced : sympy.Expr
+        The function the numerics use (rotating state: ``R`` eliminated).
     """
 
     state: str
@@ -40,16 +42,29 @@ class DerivedFamily:
     characteristic: sp.Expr
     neutral_roots: list
     equations: list = field(default_factory=list)
+    reduced: sp.Expr = None
+
+    def __post_init__(self):
+        if self.reduced is None:
+            self.reduced = self.characteristic
 
     def to_dict(self) -> dict:
+        """The JSON contract of ``ddecont derive --json``.
+
+        Every string parses with plain ``sympy.sympify``.  Because sympify
+        reads the bare name ``beta`` as sympy's beta *function*, a ``beta``
+        that cannot be eliminated is written ``Symbol('beta')``.  The rotating
+        state's ``characteristic`` has ``R`` eliminated with Eq. (9) (so it is
+        free of ``beta``); ``characteristic_with_R`` keeps the paper's ``R``.
+        """
         out = {"state": self.state, "family": self.family,
                "description": FAMILIES[(self.state, self.family)],
-               "characteristic": str(self.characteristic),
-               "neutral_roots": [str(n.value) for n in self.neutral_roots],
+               "characteristic": sympify_safe(self.reduced),
+               "neutral_roots": [sympify_safe(n.value) for n in self.neutral_roots],
                "neutral_root_details": [n.to_dict() for n in self.neutral_roots]}
         if self.state == "rotating":
-            out["equations"] = [f"{e.lhs} - ({e.rhs})" if e.rhs != 0 else str(e.lhs)
-                                for e in self.equations]
+            out["characteristic_with_R"] = sympify_safe(self.characteristic)
+            out["equations"] = [sympify_safe(e.lhs - e.rhs) for e in self.equations]
         return out
 
     def to_json(self) -> str:
@@ -79,6 +94,16 @@ class DerivedFamily:
     def __repr__(self) -> str:
         return (f"DerivedFamily(state={self.state!r}, family={self.family!r}, "
                 f"neutral_roots={[str(n.value) for n in self.neutral_roots]})")
+
+
+def sympify_safe(expr) -> str:
+    """``str(expr)`` that plain ``sympy.sympify`` parses back to the same symbols."""
+    text = str(expr)
+    if sp.Symbol("beta") in sp.sympify(expr).free_symbols:
+        import re
+
+        text = re.sub(r"\bbeta\b", "Symbol('beta')", text)
+    return text
 
 
 def _state_equations() -> list:
@@ -111,4 +136,4 @@ def derive(state: str, family: str | None = None) -> DerivedFamily:
                          f"choose from {valid}")
     sym = symbolic_family(state, family)
     eqs = _state_equations() if state == "rotating" else []
-    return DerivedFamily(state, family, sym["display"], list(sym["neutral"]), eqs)
+    return DerivedFamily(state, family, sym["display"], list(sym["neutral"]), eqs, sym["expr"])
