@@ -1,0 +1,87 @@
+"""``ddecont curve KIND``: one of the swarm's bifurcation curves in the ``(a, tau)`` plane.
+
+Text summary by default, exactly one JSON object with ``--json``; ``--out FILE``
+writes the JSON atomically (temporary file, then rename).  Progress on stderr.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+
+from ._common import add_swarm_params, swarm_params, to_jsonable
+
+KINDS = ("ring-hopf", "rotating-saddle-node", "rotating-double-hopf", "rotating-hopf",
+         "rotating-boundary")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("curve", help="a bifurcation curve of the swarm in the (a, tau) plane",
+                       description="Continue a bifurcation curve of the swarm (ring Hopf, rotating "
+                                   "saddle-node / double-Hopf / Hopf, or the rotating state's "
+                                   "composite stability line) over a range of a.")
+    p.add_argument("kind", help=f"one of {', '.join(KINDS)}")
+    p.add_argument("--a-min", required=True, help="smallest coupling a")
+    p.add_argument("--a-max", required=True, help="largest coupling a")
+    p.add_argument("--tau-max", default=None, help="largest delay (default 6 m/alpha)")
+    p.add_argument("--branch", type=int, default=0, help="rotating-state branch n (default 0)")
+    add_swarm_params(p, a_tau=False)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--out", help="write the JSON to this file (atomically)")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(func=run)
+
+
+def _write_atomic(path: str, text: str) -> None:
+    tmp = f"{path}.{os.getpid()}.tmp"
+    try:
+        with open(tmp, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise ValueError(f"parameter 'out': cannot write {path!r}: {exc.strerror}") from None
+
+
+def _summary(c) -> str:
+    lines = [repr(c), f"params: {c.params}", f"status: {c.status}" + (f" ({c.message})" if c.message else "")]
+    for k, b in enumerate(c.branches):
+        if b:
+            lines.append(f"branch {k}: {len(b)} points, a in [{min(p['a'] for p in b):.6g}, "
+                         f"{max(p['a'] for p in b):.6g}], tau in [{min(p['tau'] for p in b):.6g}, "
+                         f"{max(p['tau'] for p in b):.6g}]")
+    for s in c.special_points:
+        extra = {k: v for k, v in s.items() if k not in ("type", "a", "tau")}
+        lines.append(f"  {s['type']:15s} a = {s['a']:.10g}  tau = {s['tau']:.10g}  {to_jsonable(extra)}")
+    for s in c.segments:
+        lines.append(f"  segment branch {s['branch']} points {s['start']}..{s['stop']}: unstable "
+                     f"below {s['unstable_below']}, above {s['unstable_above']}"
+                     + (f", {s['type']}" if "type" in s else "")
+                     + (", stability boundary" if s.get("stability_boundary") else ""))
+    if c.info.get("explanation"):
+        lines.append(c.info["explanation"])
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    from ..models.swarm.curves import swarm_curve
+
+    if args.kind not in KINDS:
+        raise ValueError(f"parameter 'kind' must be one of {', '.join(KINDS)}, got {args.kind!r}")
+    prog = None if args.quiet else (lambda msg: print(f"ddecont curve: {msg}", file=sys.stderr))
+    c = swarm_curve(args.kind, args.a_min, args.a_max, tau_max=args.tau_max, branch=args.branch,
+                    progress=prog, **swarm_params(args, a_tau=False))
+    if args.out:
+        _write_atomic(args.out, json.dumps(c.to_dict()))
+        if prog:
+            prog(f"wrote {args.out}")
+    if args.json:
+        json.dump(c.to_dict(), sys.stdout)
+        sys.stdout.write("\n")
+    else:
+        print(_summary(c))
+    return 0

@@ -1,0 +1,196 @@
+"""Hopf curves of the ring state (Eq. 6, first harmonic) in the ``(a, tau)`` plane.
+
+The first-harmonic function (Eq. 6 times its denominators, generated in
+:mod:`.characteristic`) has the form::
+
+    f(lam) = P(lam) + Q(lam) exp(-lam tau) exp(-i s tau),   s = sqrt(a/m),
+
+with polynomials ``P, Q`` of complex coefficients (split off the generated
+expression, not retyped).  A Hopf point ``f(i omega) = 0`` (``omega`` in the
+co-rotating frame, either sign; the lab-frame centre-of-mass frequency is
+``omega + s``) needs ``|P(i omega)| = |Q(i omega)|`` -- a real polynomial
+in ``omega`` independent of ``tau`` -- and then::
+
+    tau_k = (-arg(-P/Q) + 2 pi k) / (omega + s),   k integer, tau_k > 0.
+
+This gives *all* Hopf points on a line ``a = const`` (the neutral root
+``omega = -s`` excluded), used as starts for the continuation of the Hopf
+system ``(omega, a, tau)`` (:func:`ddecont.bifurcation.hopf_system`).  Every
+branch entering the box is continued; the stability boundary (Fig. 1a blue)
+is the lower envelope, evaluated on lines ``a = const`` by Newton on the
+system with ``a`` fixed, and where the lowest branch changes the two
+branches' crossing is solved as a double-Hopf point (4 x 4 system).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+
+from ...bifurcation import double_hopf_system, hopf_system, intersect_polylines
+from ...continuation import ContinuationParameters, Event
+from ...errors import ContinuationError
+from .characteristic import ring_first_harmonic, symbolic_family
+from .rotating_curves import line_crossings
+
+__all__ = ["ring_pq", "ring_hopf_points_at", "ring_hopf_branches", "ring_envelope"]
+
+
+@lru_cache(maxsize=None)
+def ring_pq():
+    """``(P, Q, W)``: lambdified ``P(lam), Q(lam)`` and the coefficients of ``|P(i w)|^2 - |Q(i w)|^2``.
+
+    ``P(lam, a, m, alpha)``, ``Q(lam, a, m, alpha)``;
+    ``W(a, m, alpha)`` -> coefficient list (highest power first) in ``omega``.
+    """
+    expr = symbolic_family("ring", "first-harmonic")["expr"]
+    lam, a, tau, m, alpha = (sp.Symbol(n) for n in ("lam", "a", "tau", "m", "alpha"))
+    E1, E2 = sp.symbols("E1 E2")
+    # the delayed terms carry exp(-lam tau) exp(-i sqrt(a/m) tau): mark the two factors
+    e = sp.expand(expr).replace(lambda x: isinstance(x, sp.exp) and x.has(tau) and x.has(lam),
+                                lambda x: E1)
+    e = e.replace(lambda x: isinstance(x, sp.exp) and x.has(tau), lambda x: E2)
+    Pq = sp.Poly(sp.expand(e), E1, E2)
+    if set(Pq.monoms()) - {(0, 0), (1, 1)}:
+        raise RuntimeError("ring first-harmonic function is not of the form P + Q E")
+    P, Q = Pq.coeff_monomial(1), Pq.coeff_monomial(E1 * E2)
+    wv = sp.Symbol("w", real=True)
+    ap, mp_, alp = sp.symbols("a m alpha", positive=True)
+    sub = {lam: sp.I * wv, a: ap, m: mp_, alpha: alp}
+    Pw, Qw = sp.expand(P.subs(sub)), sp.expand(Q.subs(sub))
+    mod = sp.expand(Pw * sp.conjugate(Pw) - Qw * sp.conjugate(Qw))
+    coeffs = sp.Poly(sp.simplify(mod), wv).all_coeffs()
+    Pf = sp.lambdify((lam, a, m, alpha), P, "numpy")
+    Qf = sp.lambdify((lam, a, m, alpha), Q, "numpy")
+    Wf = sp.lambdify((ap, mp_, alp), coeffs, "numpy")
+    return Pf, Qf, Wf
+
+
+def ring_hopf_points_at(a, tau_max, m=1.0, alpha=1.0) -> list:
+    """All Hopf points ``(omega, tau)`` with ``0 < tau <= tau_max`` on the line ``a``, tau ascending."""
+    Pf, Qf, Wf = ring_pq()
+    s = math.sqrt(a / m)
+    coeffs = np.array([complex(c) for c in Wf(a, m, alpha)])
+    roots = np.roots(coeffs.real)
+    out = []
+    for r in roots:
+        if abs(r.imag) > 1e-7 * max(1.0, abs(r)):
+            continue
+        w = float(r.real)
+        if abs(w + s) < 1e-7 * max(1.0, s):
+            continue  # the neutral root -i sqrt(a/m)
+        z = -complex(Pf(1j * w, a, m, alpha)) / complex(Qf(1j * w, a, m, alpha))
+        phi = math.atan2(z.imag, z.real)
+        nu = w + s
+        # exp(-i nu tau) = z  =>  nu tau = -phi + 2 pi k
+        base = -phi / nu
+        step = 2 * math.pi / abs(nu)
+        t = base % step
+        while t <= tau_max:
+            if t > 1e-9:
+                out.append((w, t))
+            t += step
+    return sorted(out, key=lambda p: p[1])
+
+
+def ring_hopf_branches(a_min, a_max, tau_max, m=1.0, alpha=1.0, beta=1.0, n_lines=13,
+                       progress=None):
+    """Continue every ring Hopf branch met on ``n_lines`` lines ``a = const``.
+
+    Returns ``(system, branches, messages)``; branches in ``(omega, a, tau)``.
+    """
+    cf = ring_first_harmonic()
+    system = hopf_system(cf, "a", "tau", {"m": m, "alpha": alpha, "beta": beta})
+    span = a_max - a_min
+    params = ContinuationParameters(h_initial=span / 400, h_max=span / 80, h_min=1e-9,
+                                    max_steps=4000, tol_residual=1e-9, tol_step=1e-12,
+                                    max_angle=0.2)
+    bounds = {"a": (a_min, a_max), "tau": (0.0, tau_max)}
+    events = [Event("turning-point", lambda x, t: t[1], uses_tangent=True)]
+    lines = np.linspace(a_min, a_max, n_lines)
+    lines = np.clip(lines, a_min + 1e-9 * span, a_max - 1e-9 * span)
+    branches, messages = [], []
+    for A in lines:
+        for w, t in ring_hopf_points_at(A, tau_max * (1 - 1e-9), m, alpha):
+            if _covered((w, A, t), branches):
+                continue
+            if progress:
+                progress(f"ring-hopf: continuing from a={A:.4g}, tau={t:.6g}, omega={w:.6g}")
+            try:
+                br = system.continue_curve(np.array([w, A, t]), both_ways=True, params=params,
+                                           events=events, bounds=bounds)
+            except ContinuationError as exc:
+                messages.append(f"start a={A:.6g} tau={t:.6g}: {exc}")
+                continue
+            if br.status == "failed":
+                messages.append(f"branch from a={A:.6g}, tau={t:.6g}: {br.message}")
+            branches.append(br)
+    return system, branches, messages
+
+
+def _covered(start, branches, tol=2e-3):
+    w, A, T = start
+    return any(abs(q[2] - T) < tol and abs(q[0] - w) < 10 * tol
+               for br in branches for q in line_crossings(br.points, 1, A))
+
+
+def crossings_at(system, branch, A, ia, it):
+    """Points of ``branch`` on the line ``a = A``, refined by Newton with ``a`` fixed."""
+    fixed = system.fix(a=A)
+    out = []
+    for q in line_crossings(branch.points, ia, A):
+        guess = {k: q[j] for j, k in enumerate(system.unknowns) if k != "a"}
+        try:
+            x = fixed.solve(guess)
+        except ContinuationError:
+            continue
+        vals = dict(zip(fixed.unknowns, x))
+        vals["a"] = A
+        if abs(vals["tau"] - q[it]) > 0.05 or any(abs(vals["tau"] - o["tau"]) < 1e-9 for o in out):
+            continue
+        out.append(vals)
+    return out
+
+
+def ring_envelope(system, branches, a_grid):
+    """Lower envelope: per ``a`` the lowest-tau Hopf point over all branches.
+
+    Returns ``(points, double_hopf)``: ``points`` a list of dicts
+    ``{a, tau, omega, family}`` (``family`` = branch index), and the
+    double-Hopf points where the lowest family switches.
+    """
+    pts = []
+    for A in a_grid:
+        best = None
+        for k, br in enumerate(branches):
+            for v in crossings_at(system, br, A, 1, 2):
+                if best is None or v["tau"] < best["tau"]:
+                    best = dict(v, family=k)
+        if best is not None:
+            pts.append(best)
+    switches = []
+    dh = double_hopf_system(system)
+    for p, q in zip(pts[:-1], pts[1:]):
+        if p["family"] == q["family"]:
+            continue
+        b1, b2 = branches[p["family"]], branches[q["family"]]
+        for i, j, u, v, _ in intersect_polylines(b1.points[:, 1:3], b2.points[:, 1:3]):
+            x1 = (1 - u) * b1.points[i] + u * b1.points[i + 1]
+            x2 = (1 - v) * b2.points[j] + v * b2.points[j + 1]
+            if not min(p["a"], q["a"]) - 1e-12 <= x1[1] <= max(p["a"], q["a"]) + 1e-12:
+                continue
+            guess = {"omega1": x1[0], "omega2": x2[0], "a": 0.5 * (x1[1] + x2[1]),
+                     "tau": 0.5 * (x1[2] + x2[2])}
+            try:
+                x = dh.solve(guess)
+            except ContinuationError:
+                continue
+            vals = dict(zip(dh.unknowns, x))
+            switches.append({"a": vals["a"], "tau": vals["tau"],
+                             "omegas": [vals["omega1"], vals["omega2"]],
+                             "families": [p["family"], q["family"]],
+                             "residual": float(np.max(np.abs(dh.residual(x))))})
+    return pts, switches

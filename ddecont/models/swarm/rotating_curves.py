@@ -1,0 +1,242 @@
+"""Bifurcation loci of the rotating state in the ``(a, tau)`` plane (Eqs. 8, 11, 12).
+
+Every locus is a curve of the defining system in the unknowns ``(a, tau, Omega)``::
+
+    g(a, tau, Omega) = m Omega^2 - a (1 - cos(Omega tau)) = 0        (Eq. 8)
+    h(a, tau, Omega) = 0                                              (the locus)
+
+continued by pseudo-arclength (:func:`ddecont.bifurcation.locus_system`), with
+``h`` taken from :mod:`.conditions` (lambdified, never retyped):
+
+=========================  ==========================================================
+``rotating-saddle-node``   ``h = c0`` (Eq. 12; a real root through 0)
+``rotating-double-hopf``   ``h = alpha Omega - 2 a sin(Omega tau)`` (``c3 = c1 = 0``)
+``rotating-hopf``          ``h = m^2 kappa^2 - c2 kappa + c0``, ``omega = sqrt(kappa)``
+=========================  ==========================================================
+
+Starts are found automatically: for a few values of ``a`` the rotating states
+are the one-parameter family ``x = Omega tau`` in ``(2 pi n, 2 pi (n+1))``
+(``Omega^2 = a (1 - cos x)/m``, ``tau = x/Omega``; for the primary branch
+``tau`` increases with ``x``), ``h`` is scanned along it and its sign changes
+solved by ``brentq``.  Only states with ``R^2 > 0`` (Eq. 9) count; leaving the
+existence region ends a branch (terminal event ``existence``).
+
+Special points (events on the branches): ``turning-point`` (in ``a``),
+``zero-hopf`` (``c0 = 0`` on a Hopf-type locus, or ``c3 = 0`` / Hopf on the
+saddle-node locus: at ``c0 = c3 = 0`` also ``c1 = 0``, so ``lam = 0`` is a
+*double* root -- a Bogdanov-Takens-type degeneracy, recorded in the data),
+``type-change`` (on the double-Hopf locus: ``c2^2 - 4 m^2 c0 = 0`` (1:1),
+``c2 = 0``, and the meeting with the single-Hopf locus ``kappa = w_k^2``).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import brentq
+
+from ...bifurcation import locus_system
+from ...continuation import ContinuationParameters, Event
+from ...errors import ContinuationError
+from . import conditions as cond
+from . import derivation as d
+
+__all__ = ["line_crossings", "ROTATING_LOCI", "rotating_functions", "quartic_roots", "rotating_unstable_count",
+           "locus_branches", "locus_starts", "omega_for"]
+
+VARS = (d.a, d.tau, d.m, d.alpha, d.Omega)
+ROTATING_LOCI = ("rotating-saddle-node", "rotating-double-hopf", "rotating-hopf")
+
+
+def line_crossings(P, col, A, tol=1e-9):
+    """Linear interpolants of the polyline ``P`` (rows) on the hyperplane ``P[:, col] = A``.
+
+    End points within ``tol`` (relative) of ``A`` count (located bound events
+    sit there to rounding); repeated points are merged.
+    """
+    P = np.asarray(P, dtype=float)
+    eps = tol * max(1.0, abs(A))
+    out = []
+    for i in range(len(P) - 1):
+        a0, a1 = P[i, col] - A, P[i + 1, col] - A
+        if abs(a0) <= eps:
+            q = P[i]
+        elif abs(a1) <= eps:
+            q = P[i + 1]
+        elif a0 * a1 < 0:
+            u = a0 / (a0 - a1)
+            q = (1 - u) * P[i] + u * P[i + 1]
+        else:
+            continue
+        if not any(np.allclose(q, o, rtol=0, atol=1e-12) for o in out):
+            out.append(q)
+    return out
+
+
+@lru_cache(maxsize=None)
+def rotating_functions() -> dict:
+    """Lambdified conditions: name -> ``(f, grad)`` with ``f(a, tau, m, alpha, Omega)``.
+
+    ``grad`` returns the partials with respect to ``(a, tau, Omega)``.  Names:
+    ``eq8``, ``c4 c3 c2 c1 c0``, ``sn`` (= c0), ``dh`` (double-Hopf),
+    ``hopf``, ``disc`` (``c2^2 - 4 m^2 c0``), ``R2`` (Eq. 9 times ``beta``),
+    ``kappa``.
+    """
+    rel = d.rotating_state_relations()
+    c4, c3, c2, c1, c0 = cond.quartic_coefficients()
+    exprs = {"eq8": rel["omega_equation"], "c4": c4, "c3": c3, "c2": c2, "c1": c1, "c0": c0,
+             "sn": cond.saddle_node_condition(), "dh": cond.double_hopf_condition(),
+             "hopf": cond.hopf_condition(), "disc": sp.expand(c2**2 - 4 * c4 * c0),
+             "R2": rel["R2"] * d.beta, "kappa": cond.kappa}
+    out = {}
+    syms = VARS
+    for k, e in exprs.items():
+        e = sp.sympify(e)
+        f = sp.lambdify(syms, e, "numpy")
+        g = sp.lambdify(syms, [sp.diff(e, v) for v in (d.a, d.tau, d.Omega)], "numpy")
+        out[k] = (f, g)
+    return out
+
+
+def _call(name, v):
+    f = rotating_functions()[name][0]
+    return float(f(v["a"], v["tau"], v["m"], v["alpha"], v["Omega"]))
+
+
+def _grad(name, v):
+    g = rotating_functions()[name][1]
+    ga, gt, go = (float(x) for x in g(v["a"], v["tau"], v["m"], v["alpha"], v["Omega"]))
+    return {"a": ga, "tau": gt, "Omega": go}
+
+
+def quartic_roots(a, tau, Omega, m=1.0, alpha=1.0) -> np.ndarray:
+    """The four roots of Eq. (11)'s quartic (``numpy.roots``), on the state ``(a, tau, Omega)``."""
+    v = {"a": a, "tau": tau, "Omega": Omega, "m": m, "alpha": alpha}
+    return np.roots([_call(k, v) for k in ("c4", "c3", "c2", "c1", "c0")])
+
+
+def omega_for(a, tau, m, branch, near=None):
+    """``Omega`` of the rotating state on ``branch`` at ``(a, tau)`` (closest to ``near``) or None."""
+    from .states import rotating_omegas
+    sols = rotating_omegas(a=a, tau=tau, m=m, branch=branch)
+    if not sols:
+        return None
+    if near is None:
+        return sols[-1]
+    return min(sols, key=lambda w: abs(w - near))
+
+
+def rotating_unstable_count(a, tau, m=1.0, alpha=1.0, branch=0, near=None):
+    """Roots with ``Re lam > 0`` of the quartic at ``(a, tau)``; None where no state exists."""
+    Om = omega_for(a, tau, m, branch, near)
+    if Om is None or _call("R2", {"a": a, "tau": tau, "m": m, "alpha": alpha, "Omega": Om}) <= 0:
+        return None
+    r = quartic_roots(a, tau, Om, m, alpha)
+    return int(np.sum(r.real > 1e-10 * max(1.0, float(np.max(np.abs(r))))))
+
+
+_LOCUS_H = {"rotating-saddle-node": "sn", "rotating-double-hopf": "dh", "rotating-hopf": "hopf"}
+
+
+def _system(kind, m, alpha):
+    eqs = [(lambda v: _call("eq8", v), lambda v: _grad("eq8", v)),
+           (lambda v, h=_LOCUS_H[kind]: _call(h, v), lambda v, h=_LOCUS_H[kind]: _grad(h, v))]
+    return locus_system(("a", "tau", "Omega"), eqs, {"m": m, "alpha": alpha}, kind=kind)
+
+
+def locus_starts(kind, a_values, tau_max, m=1.0, alpha=1.0, branch=0, n_scan=1500) -> list:
+    """Points ``(a, tau, Omega)`` of the locus on vertical lines ``a = const`` (sign changes of h)."""
+    h = _LOCUS_H[kind]
+    f, _ = rotating_functions()[h]
+    fR = rotating_functions()["R2"][0]
+    lo, hi = 2 * math.pi * branch, 2 * math.pi * (branch + 1)
+    x = np.linspace(lo, hi, n_scan + 2)[1:-1]
+    starts = []
+    for A in a_values:
+        def state(xx):
+            Om = np.sqrt(A * (1 - np.cos(xx)) / m)
+            return Om, xx / Om
+        Om, T = state(x)
+        hv = f(A, T, m, alpha, Om) * np.ones_like(x)
+        ok = (T <= tau_max) & (fR(A, T, m, alpha, Om) > 0)
+        for i in np.nonzero(ok[:-1] & ok[1:] & (np.sign(hv[:-1]) != np.sign(hv[1:])))[0]:
+            def hx(xx):
+                o, t = state(xx)
+                return float(f(A, t, m, alpha, o))
+            xs = brentq(hx, x[i], x[i + 1], xtol=1e-15, rtol=1e-15)
+            o, t = state(xs)
+            starts.append((float(A), float(t), float(o)))
+    return starts
+
+
+def _events(system, kind, m, alpha, branch):
+    """Terminal existence/branch events and the special-point test functions."""
+    def fn(name):
+        return lambda x: _call(name, system.values(x))
+    ev = [Event("existence", lambda x: -_call("R2", system.values(x)), terminal=True),
+          Event("branch-edge", lambda x: -(x[2] * x[1] - 2 * math.pi * branch)
+                * (2 * math.pi * (branch + 1) - x[2] * x[1]), terminal=True),
+          Event("turning-point", lambda x, t: t[0], uses_tangent=True)]
+    if kind == "rotating-saddle-node":
+        ev += [Event("zero-hopf", fn("dh"), classify=lambda x, t: {"with": "rotating-double-hopf",
+                                                                     "double_zero_root": True}),
+               Event("zero-hopf", fn("hopf"), classify=lambda x, t: {"with": "rotating-hopf"})]
+    elif kind == "rotating-double-hopf":
+        ev += [Event("zero-hopf", fn("c0"), classify=lambda x, t: {
+                   "with": "rotating-saddle-node", "double_zero_root": True,
+                   "condition": "c0 = 0 (type change: one pair <-> two pairs on the axis)"}),
+               Event("type-change", fn("disc"), classify=lambda x, t: {"condition": "c2^2 = 4 m^2 c0"}),
+               Event("type-change", fn("c2"), classify=lambda x, t: {"condition": "c2 = 0"}),
+               Event("type-change", fn("hopf"), classify=lambda x, t: {
+                   "condition": "kappa = w^2 (meets rotating-hopf)", "with": "rotating-hopf"})]
+    else:
+        ev += [Event("zero-hopf", fn("c0"), classify=lambda x, t: {"with": "rotating-saddle-node"}),
+               Event("type-change", fn("dh"), classify=lambda x, t: {
+                   "condition": "c3 = 0 (meets rotating-double-hopf)",
+                   "with": "rotating-double-hopf"})]
+    return ev
+
+
+def _covered(start, branches, tol=2e-3):
+    """Is ``start`` on one of the computed branches (crossing of its polyline with a = const)?"""
+    A, T, _ = start
+    return any(abs(q[1] - T) < tol for br in branches for q in line_crossings(br.points, 0, A))
+
+
+def locus_branches(kind, a_min, a_max, tau_max, m=1.0, alpha=1.0, branch=0, n_lines=17,
+                   progress=None):
+    """Continue every branch of a rotating locus that crosses one of ``n_lines`` lines ``a = const``.
+
+    Returns ``(system, branches, messages)``; ``branches`` are
+    :class:`~ddecont.continuation.Branch` objects in ``(a, tau, Omega)``.
+    A branch that fails keeps what it has (its ``status``/``message``).
+    """
+    system = _system(kind, m, alpha)
+    span = a_max - a_min
+    params = ContinuationParameters(h_initial=span / 400, h_max=span / 80, h_min=1e-9,
+                                    max_steps=4000, tol_residual=1e-12, tol_step=1e-12,
+                                    max_angle=0.2)
+    lines = np.linspace(a_min, a_max, n_lines)
+    lines = np.clip(lines, a_min + 1e-9 * span, a_max - 1e-9 * span)
+    starts = locus_starts(kind, lines, tau_max, m, alpha, branch)
+    events = _events(system, kind, m, alpha, branch)
+    bounds = {"a": (a_min, a_max), "tau": (0.0, tau_max), "Omega": (1e-9, None)}
+    branches, messages = [], []
+    for s in starts:
+        if _covered(s, branches):
+            continue
+        if progress:
+            progress(f"{kind}: continuing from a={s[0]:.4g}, tau={s[1]:.6g}")
+        try:
+            br = system.continue_curve(np.array(s), both_ways=True, params=params, events=events,
+                                       bounds=bounds)
+        except ContinuationError as exc:
+            messages.append(f"start a={s[0]:.6g} tau={s[1]:.6g}: {exc}")
+            continue
+        if br.status == "failed":
+            messages.append(f"branch from a={s[0]:.6g}: {br.message}")
+        branches.append(br)
+    return system, branches, messages
