@@ -1,0 +1,293 @@
+"""User DDE models with constant delays, from sympy or from a TOML file.
+
+A model is ``x_i'(t) = F_i(x(t), x(t - tau_1), ..., x(t - tau_m); p)``, written
+in ``x(t)`` / ``x(t - tau)`` notation.  The minimal TOML file::
+
+    variables = ["x", "v"]
+    parameters = { zeta = 0.1, k = 0.5, tau = 1.0 }
+    equations = ["v(t)", "-2*zeta*v(t) - x(t) - k*x(t - tau)"]   # dx/dt, dv/dt
+    equilibrium = { x = 0.0, v = 0.0 }                             # optional
+
+Optional keys (extensions):
+
+* ``equilibrium`` values may be numbers or expressions in the parameters
+  (``{ x = "K" }``).  Values that make every right-hand side vanish
+  identically are used symbolically; otherwise they are a starting guess for
+  a numeric solution at every parameter point.
+* ``equilibrium_guess = { x = 1.0 }``: when ``equilibrium`` is absent, the
+  closed-form equilibrium nearest this guess (default: the origin) at the
+  default parameters is used; if sympy finds none (or takes too long), the
+  equilibrium equations are solved numerically (``scipy.optimize.root``) from
+  the guess at each parameter point.
+* ``neutral_roots = ["0", { value = "-I*w", multiplicity = 1, reason = "..." }]``:
+  roots forced by a symmetry, proved symbolically and divided out of every
+  count.  ``lam = 0`` is added automatically when it is a root for all
+  parameter values (a continuous family of equilibria, e.g. translation).
+* ``name = "..."``, ``description = "..."``.
+
+Delays are read from the ``x(t - d)`` terms (several allowed); each ``d``
+must be an expression in the parameters, positive at their values.
+"""
+
+from __future__ import annotations
+
+import threading
+
+import sympy as sp
+
+from .._validation import check_finite
+from .derivation import ModelDerivation, derive
+from .parse import ModelError, T, check_name, parse_expression, split_states
+
+__all__ = ["DDEModel", "ModelError", "ModelDerivation"]
+
+_KEYS = ("variables", "parameters", "equations", "equilibrium", "equilibrium_guess",
+         "neutral_roots", "name", "description")
+#: Seconds sympy may spend looking for a closed-form equilibrium.
+SOLVE_TIMEOUT = 10.0
+
+
+def _load_toml(text: str, source: str) -> dict:
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ModelError(f"{source}: invalid TOML: {exc}") from None
+
+
+class DDEModel:
+    """A system of DDEs with constant delays and one equilibrium.
+
+    Parameters
+    ----------
+    variables : sequence of str
+        Names of the state variables ``x_1, ..., x_n``.
+    equations : sequence of str or sympy.Expr
+        Right-hand sides ``dx_i/dt``, in ``x(t)`` and ``x(t - tau)`` notation
+        (``sympy.Function("x")(t - tau)`` with ``t = sympy.Symbol("t")``).
+    parameters : mapping
+        ``{name: value}``: every parameter with its default value.
+    equilibrium : mapping, optional
+        ``{variable: number or expression in the parameters}``.
+    neutral_roots : sequence, optional
+        Strings or mappings ``{value, multiplicity, reason}`` (see module doc).
+    equilibrium_guess : mapping, optional
+    name, description : str
+    source : str
+        Where the model came from (prefix of error messages).
+
+    Raises
+    ------
+    ModelError
+        Naming the problem and its place (``equations[1]: unknown symbol 'q'``).
+    """
+
+    def __init__(self, variables, equations, parameters, equilibrium=None, *,
+                 neutral_roots=(), equilibrium_guess=None, name: str = "",
+                 description: str = "", source: str = "model"):
+        self.source = str(source)
+        try:
+            self._build(variables, equations, parameters, equilibrium, neutral_roots,
+                        equilibrium_guess, name, description)
+        except ModelError as exc:
+            raise ModelError(f"{self.source}: {exc}") from None
+
+    # ------------------------------------------------------------ construction
+    @classmethod
+    def from_string(cls, text: str, source: str = "<string>") -> "DDEModel":
+        """Build from the text of a TOML model file."""
+        return cls.from_dict(_load_toml(text, source), source)
+
+    @classmethod
+    def from_toml(cls, path) -> "DDEModel":
+        """Build from a TOML model file."""
+        try:
+            with open(path, encoding="utf-8") as fh:
+                text = fh.read()
+        except OSError as exc:
+            raise ModelError(f"{path}: cannot read the model file ({exc.strerror})") from None
+        model = cls.from_string(text, str(path))
+        if model.name == "model":
+            import os
+            model.name = os.path.splitext(os.path.basename(str(path)))[0]
+        return model
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "model") -> "DDEModel":
+        """Build from a parsed TOML table."""
+        unknown = sorted(set(data) - set(_KEYS))
+        if unknown:
+            raise ModelError(f"{source}: unknown key {unknown[0]!r} (expected one of "
+                             f"{', '.join(_KEYS)})")
+        for key in ("variables", "parameters", "equations"):
+            if key not in data:
+                raise ModelError(f"{source}: missing key {key!r}")
+        return cls(data["variables"], data["equations"], data["parameters"],
+                   data.get("equilibrium"), neutral_roots=data.get("neutral_roots", ()),
+                   equilibrium_guess=data.get("equilibrium_guess"),
+                   name=data.get("name", ""), description=data.get("description", ""),
+                   source=source)
+
+    def _build(self, variables, equations, parameters, equilibrium, neutral_roots, guess,
+               name, description):
+        if isinstance(variables, str) or not isinstance(variables, (list, tuple)) or not variables:
+            raise ModelError("variables: expected a non-empty list of names")
+        self.variables = tuple(check_name(v if isinstance(v, str) else getattr(v, "__name__", v),
+                                          f"variables[{i}]") for i, v in enumerate(variables))
+        if len(set(self.variables)) != len(self.variables):
+            raise ModelError(f"variables: names repeat in {list(self.variables)}")
+        if not isinstance(parameters, dict):
+            raise ModelError("parameters: expected a table {name = value, ...}")
+        self.defaults = {}
+        for p, v in parameters.items():
+            check_name(p, f"parameters.{p}")
+            if p in self.variables:
+                raise ModelError(f"parameters.{p}: {p!r} is also a variable")
+            try:
+                self.defaults[p] = check_finite(p, v)
+            except ValueError as exc:
+                raise ModelError(f"parameters.{p}: {exc}") from None
+        self.parameters = tuple(self.defaults)
+        self.name = str(name or "model")
+        self.description = str(description)
+        self._funcs = {v: sp.Function(v) for v in self.variables}
+        self._psyms = {p: sp.Symbol(p) for p in self.parameters}
+        if isinstance(equations, str) or not isinstance(equations, (list, tuple)):
+            raise ModelError("equations: expected a list of right-hand sides")
+        if len(equations) != len(self.variables):
+            raise ModelError(f"equations: {len(equations)} equation(s) for "
+                             f"{len(self.variables)} variable(s) {list(self.variables)}")
+        syms = {**self._psyms}
+        self.equations, delays = [], set()
+        for i, e in enumerate(equations):
+            where = f"equations[{i}]"
+            expr = parse_expression(e, where, self._funcs, syms)
+            expr = self._normalise(expr)
+            delays |= split_states(expr, where, self._funcs, self._psyms_defaults())
+            self.equations.append(expr)
+        self.delays = tuple(sorted(delays, key=lambda d: (float(sp.N(d.subs(
+            self._psyms_defaults()))), str(d))))
+        self._equilibrium_input(equilibrium, guess)
+        self._neutral_input = list(neutral_roots) if isinstance(neutral_roots, (list, tuple)) \
+            else None
+        if self._neutral_input is None:
+            raise ModelError("neutral_roots: expected a list")
+
+    def _psyms_defaults(self) -> dict:
+        return {self._psyms[p]: v for p, v in self.defaults.items()}
+
+    def _normalise(self, expr):
+        """Map symbols and functions of a user sympy expression onto the model's, by name."""
+        rep = {s: (T if s.name == "t" else self._psyms.get(s.name, s)) for s in expr.free_symbols}
+        expr = expr.xreplace(rep)
+        from sympy.core.function import AppliedUndef
+        return expr.replace(lambda e: isinstance(e, AppliedUndef) and e.func.__name__ in self._funcs,
+                            lambda e: self._funcs[e.func.__name__](*e.args))
+
+    def _equilibrium_input(self, equilibrium, guess):
+        self.equilibrium_given = None
+        if equilibrium is not None:
+            self.equilibrium_given = self._state_table(equilibrium, "equilibrium", full=True)
+        self.equilibrium_guess = {v: sp.Integer(0) for v in self.variables}
+        if guess is not None:
+            self.equilibrium_guess.update(self._state_table(guess, "equilibrium_guess",
+                                                            full=False))
+
+    def _state_table(self, table, key, full):
+        if not isinstance(table, dict):
+            raise ModelError(f"{key}: expected a table {{variable = value, ...}}")
+        out = {}
+        for v, val in table.items():
+            if v not in self.variables:
+                raise ModelError(f"{key}.{v}: {v!r} is not a variable {list(self.variables)}")
+            out[v] = self._normalise(parse_expression(val, f"{key}.{v}", self._funcs,
+                                                      self._psyms, allow_states=False))
+        missing = [v for v in self.variables if v not in out]
+        if full and missing:
+            raise ModelError(f"{key}: no value for variable(s) {missing}")
+        return out
+
+    # ------------------------------------------------------------ state symbols
+    def state_symbols(self):
+        """``(current, delayed, rhs)``: symbols for ``x(t)``, ``{d: symbols of x(t - d)}``
+        and the right-hand sides written in them."""
+        cur = [sp.Symbol(f"{v}__now") for v in self.variables]
+        delayed = {d: [sp.Symbol(f"{v}__lag{k}") for v in self.variables]
+                   for k, d in enumerate(self.delays)}
+        rep = {}
+        for j, v in enumerate(self.variables):
+            rep[self._funcs[v](T)] = cur[j]
+            for d, syms in delayed.items():
+                rep[self._funcs[v](T - d)] = syms[j]
+        rhs = []
+        for e in self.equations:
+            e2 = e.xreplace(rep)
+            for f in e2.atoms(sp.Function):
+                if f.func.__name__ in self._funcs:  # t - d written differently
+                    d = sp.expand(T - f.args[0])
+                    k = [kk for kk, dd in enumerate(self.delays) if sp.simplify(dd - d) == 0][0]
+                    e2 = e2.xreplace({f: delayed[self.delays[k]][self.variables.index(
+                        f.func.__name__)]})
+            rhs.append(e2)
+        return cur, delayed, rhs
+
+    def closed_form_equilibria(self, timeout: float = SOLVE_TIMEOUT):
+        """Real closed-form solutions of ``F(x*, ..., x*) = 0`` by sympy (``None`` if none
+        in ``timeout`` seconds)."""
+        cur, delayed, rhs = self.state_symbols()
+        eqs = [r.xreplace({s: c for syms in delayed.values() for s, c in zip(syms, cur)})
+               for r in rhs]
+        result = {}
+
+        def work():
+            try:
+                result["sols"] = sp.solve(eqs, cur, dict=True)
+            except Exception:  # noqa: BLE001 -- sympy raises many kinds; fall back to numerics
+                result["sols"] = None
+
+        th = threading.Thread(target=work, daemon=True)
+        th.start()
+        th.join(timeout)
+        sols = result.get("sols")
+        if not sols:
+            return None
+        out = []
+        for s in sols:
+            if len(s) != len(cur) or any(val.has(sp.I) or val.free_symbols - set(
+                    self._psyms.values()) for val in s.values()):
+                continue
+            out.append({v: s[c] for v, c in zip(self.variables, cur)})
+        return out or None
+
+    def derive(self) -> ModelDerivation:
+        """Linearise, form ``Delta(lam)`` and its determinant: see :func:`derivation.derive`."""
+        if getattr(self, "_derivation", None) is None:
+            try:
+                self._derivation = derive(self)
+            except ModelError as exc:
+                raise ModelError(f"{self.source}: {exc}") from None
+        return self._derivation
+
+    @property
+    def characteristic(self):
+        """The :class:`~ddecont.characteristic.CharacteristicFunction` of the equilibrium."""
+        return self.derive().cf
+
+    def point(self, **params) -> dict:
+        """All values the characteristic function needs at these parameters (see derivation)."""
+        return self.derive().point(**params)
+
+    def __repr__(self):
+        return (f"DDEModel({self.name!r}, variables={list(self.variables)}, "
+                f"parameters={self.defaults}, delays={[str(d) for d in self.delays]})")
+
+    def to_dict(self) -> dict:
+        return {"name": self.name, "variables": list(self.variables),
+                "parameters": dict(self.defaults),
+                "equations": [str(e) for e in self.equations],
+                "delays": [str(d) for d in self.delays],
+                "equilibrium": None if self.equilibrium_given is None else
+                {k: str(v) for k, v in self.equilibrium_given.items()}}

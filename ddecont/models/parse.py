@@ -1,0 +1,133 @@
+"""Parsing of user DDE models: equations in ``x(t)`` / ``x(t - tau)`` notation.
+
+The text of an equation is parsed by :func:`sympy.parsing.sympy_parser.parse_expr`
+with the model's variables bound to undefined functions and its parameters to
+symbols; every other name must be a sympy function (``exp``, ``tanh``, ...).
+Each application of a variable must have the single argument ``t`` or
+``t - d`` with a delay ``d`` that is an expression in the parameters only.
+
+Errors are :class:`ModelError` naming the place in the file
+(``equations[1]: unknown symbol 'q'``).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import tokenize
+
+import sympy as sp
+from sympy.core.function import AppliedUndef
+from sympy.parsing.sympy_parser import convert_xor, parse_expr, standard_transformations
+
+from ..errors import DdecontError
+
+__all__ = ["ModelError", "T", "parse_expression", "check_name", "split_states"]
+
+#: The time symbol of model equations.
+T = sp.Symbol("t")
+_TRANSFORMS = standard_transformations + (convert_xor,)
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+_RESERVED = {"t", "lam", "I", "E", "pi", "oo", "omega"}
+
+
+class ModelError(DdecontError, ValueError):
+    """A model description is malformed; the message names the place (``equations[1]: ...``)."""
+
+
+def check_name(name, where: str) -> str:
+    """A valid variable or parameter name (identifier, not reserved)."""
+    if not isinstance(name, str) or not _NAME.match(name):
+        raise ModelError(f"{where}: {name!r} is not a valid name (letters, digits, '_')")
+    if name in _RESERVED:
+        raise ModelError(f"{where}: the name {name!r} is reserved")
+    return name
+
+
+def parse_expression(text, where: str, variables: dict, parameters: dict,
+                     allow_states: bool = True) -> sp.Expr:
+    """Parse ``text`` into a sympy expression, checking every name.
+
+    Parameters
+    ----------
+    text : str or sympy.Expr or number
+    where : str
+        Location for messages (``"equations[0]"``).
+    variables : dict
+        ``{name: sympy Function}``.
+    parameters : dict
+        ``{name: Symbol}``.
+    allow_states : bool
+        Whether variables may occur (not in delays or equilibrium values).
+    """
+    if isinstance(text, bool):
+        raise ModelError(f"{where}: expected an expression, got {text!r}")
+    if isinstance(text, (int, float)):
+        if not math.isfinite(text):
+            raise ModelError(f"{where}: {text!r} is not finite")
+        return sp.Rational(repr(text)) if isinstance(text, float) else sp.Integer(text)
+    if isinstance(text, sp.Basic):
+        expr = text
+    elif isinstance(text, str):
+        if not text.strip():
+            raise ModelError(f"{where}: empty expression")
+        for v in variables:
+            if re.search(rf"(?<![A-Za-z0-9_]){re.escape(v)}(?![A-Za-z0-9_])(?!\s*\()", text):
+                raise ModelError(f"{where}: variable {v!r} used without its argument; "
+                                 f"write {v}(t) or {v}(t - tau)")
+        local = {"t": T, **variables, **parameters}
+        try:
+            expr = parse_expr(text, local_dict=local, transformations=_TRANSFORMS)
+        except (SyntaxError, TypeError, tokenize.TokenError, AttributeError, ValueError,
+                NameError, ZeroDivisionError) as exc:
+            raise ModelError(f"{where}: cannot parse {text!r} "
+                             f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''})"
+                             ) from None
+    else:
+        raise ModelError(f"{where}: expected a string expression, got {type(text).__name__}")
+    if not isinstance(expr, sp.Expr):
+        raise ModelError(f"{where}: {text!r} is not an expression")
+    for f in expr.atoms(AppliedUndef):
+        name = f.func.__name__
+        if name not in variables:
+            raise ModelError(f"{where}: unknown function {name!r}")
+        if not allow_states:
+            raise ModelError(f"{where}: the variable {name!r} may not appear here")
+    known = set(parameters) | ({"t"} if allow_states else set())
+    for s in expr.free_symbols:
+        if s.name not in known:
+            if s.name in variables:
+                raise ModelError(f"{where}: variable {s.name!r} used without its argument; "
+                                 f"write {s.name}(t) or {s.name}(t - tau)")
+            raise ModelError(f"{where}: unknown symbol {s.name!r}")
+    if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+        raise ModelError(f"{where}: {text!r} is not finite")
+    return expr
+
+
+def split_states(expr: sp.Expr, where: str, variables: dict, defaults: dict):
+    """Check every ``x(t)`` / ``x(t - d)`` application and collect the delays.
+
+    Returns the set of delays ``d`` (sympy expressions in the parameters,
+    positive at ``defaults``) of the applications ``x(t - d)`` in ``expr``.
+    """
+    delays = set()
+    for f in expr.atoms(AppliedUndef):
+        name = f.func.__name__
+        if len(f.args) != 1:
+            raise ModelError(f"{where}: variable {name!r} takes one argument (t or t - delay), "
+                             f"got {len(f.args)} in {f}")
+        d = sp.expand(T - f.args[0])
+        if d.has(T) or d.atoms(AppliedUndef):
+            raise ModelError(f"{where}: argument of {name!r} must be t or t - delay, got {f.args[0]}")
+        if d != 0:
+            val = complex(sp.N(d.subs(defaults)))
+            if abs(val.imag) > 0 or not val.real > 0:
+                raise ModelError(f"{where}: delay {d} of {name!r} is not positive "
+                                 f"(= {val.real:g} at the parameter values)")
+            delays.add(d)
+        if f.has(sp.Derivative):
+            raise ModelError(f"{where}: derivatives are not allowed on the right-hand side")
+    if expr.has(sp.Derivative):
+        raise ModelError(f"{where}: derivatives are not allowed on the right-hand side")
+    return delays
