@@ -22,6 +22,10 @@ SUBCOMMANDS = [
     "derive",
     "simulate",
     "plot_sim",
+    "stability",
+    "model_commands",
+    "curve",
+    "diagram",
 ]
 
 
