@@ -21,15 +21,18 @@ def register(sub) -> None:
                        description="Continue a bifurcation curve of the swarm (ring Hopf, rotating "
                                    "saddle-node / double-Hopf / Hopf, or the rotating state's "
                                    "composite stability line) over a range of a.")
-    p.add_argument("kind", help=f"one of {', '.join(KINDS)}")
-    p.add_argument("--a-min", required=True, help="smallest coupling a")
-    p.add_argument("--a-max", required=True, help="largest coupling a")
+    p.add_argument("kind", help=f"one of {', '.join(KINDS)}; with --model FILE: hopf or fold")
+    p.add_argument("--a-min", help="smallest coupling a (required for the swarm)")
+    p.add_argument("--a-max", help="largest coupling a (required for the swarm)")
     p.add_argument("--tau-max", default=None, help="largest delay (default 6 m/alpha)")
     p.add_argument("--branch", type=int, default=0, help="rotating-state branch n (default 0)")
     add_swarm_params(p, a_tau=False)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", help="write the JSON to this file (atomically)")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    from .model_commands import add_model_options
+
+    add_model_options(p, ("--model", "--set", "--free", "--range", "--p2-max", "--p2-min", "--n"))
     p.set_defaults(func=run)
 
 
@@ -68,8 +71,15 @@ def _summary(c) -> str:
 
 
 def run(args) -> int:
+    if getattr(args, "model", None):
+        from .model_commands import run_curve_model
+
+        return run_curve_model(args)
     from ..models.swarm.curves import swarm_curve
 
+    for name in ("a_min", "a_max"):
+        if getattr(args, name) is None:
+            raise ValueError(f"parameter '{name}' is required (--{name.replace('_', '-')})")
     if args.kind not in KINDS:
         raise ValueError(f"parameter 'kind' must be one of {', '.join(KINDS)}, got {args.kind!r}")
     prog = None if args.quiet else (lambda msg: print(f"ddecont curve: {msg}", file=sys.stderr))

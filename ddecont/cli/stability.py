@@ -25,7 +25,7 @@ PROGRESS_MIN_POINTS = 400
 def register(sub) -> None:
     p = sub.add_parser("stability", help="linear stability of the ring / rotating state, or a map",
                        description=__doc__.split("\n\n")[0])
-    p.add_argument("--state", required=True, help="ring or rotating")
+    p.add_argument("--state", help="ring or rotating (the swarm); or give --model FILE")
     add_swarm_params(p)
     p.add_argument("--branch", default="0",
                    help="rotating state: Omega*tau in (2 pi K, 2 pi (K+1)); default 0 (primary)")
@@ -33,6 +33,9 @@ def register(sub) -> None:
                    help="stability map over a in [A0, A1] (NA values) x tau in [T0, T1] (NT values)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--out", metavar="FILE", help="write the JSON (or, for *.png, the map plot + JSON)")
+    from .model_commands import add_model_options
+
+    add_model_options(p, ("--model", "--set", "--json"))
     p.set_defaults(func=run)
 
 
@@ -51,6 +54,12 @@ def _write(out: str, result) -> None:
 
 
 def run(args) -> int:
+    if getattr(args, "model", None):
+        from .model_commands import run_stability_model
+
+        return run_stability_model(args)
+    if args.state is None:
+        raise ValueError("parameter 'state' is required (--state ring|rotating), or give --model FILE")
     from ..models.swarm.stability import grid_axis, stability, stability_map
 
     if args.grid is None:

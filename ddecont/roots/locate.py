@@ -22,6 +22,7 @@ multiplicities must add up to the certified count.
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg
@@ -119,13 +120,22 @@ class _Counter:
         return res.count
 
 
+@lru_cache(maxsize=None)
+def _gauss_legendre(n: int):
+    """Gauss-Legendre nodes and weights on [-1, 1] (cached: computing them dominates small boxes)."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    x.setflags(write=False)
+    w.setflags(write=False)
+    return x, w
+
+
 def _moments(f, df, box, nmom, counter, tol=1e-11):
     """Normalised moments (1) by Gauss-Legendre quadrature on the 4 sides."""
     c = box.center
     r = max(box.half_widths)
     prev = None
     for n in (32, 64, 128, 256, 512, 1024):
-        x, w = np.polynomial.legendre.leggauss(n)
+        x, w = _gauss_legendre(n)
         s = np.zeros(nmom, dtype=complex)
         for piece in box.pieces:
             z = piece.point((x + 1) / 2)
