@@ -82,3 +82,25 @@ def test_verify_special_point(tmp_path):
         assert abs(Om**2 - a * (1 + 1 / mpmath.sqrt(2))) < mpmath.mpf(10) ** -25
         assert abs(a - (2 + mpmath.sqrt(2)) / 4) < mpmath.mpf(10) ** -25
     assert max(rec["continuation_error"].values()) < 1e-6
+
+
+def test_model_file_analysis(tmp_path):
+    """Hayes equation at tau = 1: Hopf points obey a = w cot(w tau), b = -w/sin(w tau); BT at (1/tau, -1/tau)."""
+    import json
+    import math
+
+    run_example("model_file_analysis", "--fast", "--out", str(tmp_path))
+    out = json.loads((tmp_path / "model_analysis.json").read_text())
+    tau = 1.0
+    assert out["points"]
+    for p in out["points"]:
+        w = p["omega"]
+        if abs(w) > 1e-6:
+            assert math.isclose(p["a"], w / math.tan(w * tau), rel_tol=1e-8, abs_tol=1e-8)
+            assert math.isclose(p["b"], -w / math.sin(w * tau), rel_tol=1e-8, abs_tol=1e-8)
+    bt = [s for s in out["special_points"] if s["type"] == "bogdanov-takens"]
+    import mpmath
+
+    with mpmath.workdps(40):
+        assert bt and abs(mpmath.mpf(bt[0]["a"]) - 1 / mpmath.mpf(tau)) < mpmath.mpf("1e-25")
+        assert abs(mpmath.mpf(bt[0]["b"]) + 1 / mpmath.mpf(tau)) < mpmath.mpf("1e-25")
