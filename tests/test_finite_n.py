@@ -1,0 +1,59 @@
+"""Finite-N theory of the rotating state (exact a/(N-1) sum_{j != i} coupling)."""
+
+import numpy as np
+import sympy as sp
+
+from ddecont.models.swarm import derivation as d
+from ddecont.models.swarm.characteristic import rotating_nonhomogeneous
+from ddecont.models.swarm.finite_n import rotating_nonhomogeneous_finite_n
+from ddecont.models.swarm.states import rotating_state
+
+ST = rotating_state(a=2.0, tau=2.0, m=1.0, alpha=1.0, beta=1.0)
+P = dict(a=2.0, tau=2.0, Omega=ST.Omega)
+
+
+def _shape_error(N):
+    """Deviation of f_N / quartic from a constant (the functions agree up to a lam-free factor)."""
+    fN, q = rotating_nonhomogeneous_finite_n(), rotating_nonhomogeneous()
+    zs = np.array([0.3 + 0.5j, -0.2 + 1.1j, 0.8 - 0.4j])
+    r = fN(zs, N=N, **P) / q(zs, **P)
+    return np.max(np.abs(r / r[0] - 1))
+
+
+def test_tends_to_the_quartic_like_one_over_n():
+    e1, e2, e3 = _shape_error(100), _shape_error(1000), _shape_error(10000)
+    assert e3 < 1e-3
+    assert 8 < e1 / e2 < 12 and 8 < e2 / e3 < 12  # O(1/N)
+
+
+def test_matches_the_self_term_identity():
+    """Independent algebra: exact non-homogeneous = M_nh + (M_nh - M_hom)/(N - 1) in the N >> 1 matrices
+    (the homogeneous family adds the whole delayed coupling a*(j-part); the exact one removes 1/(N-1) of it)."""
+    Mnh = d.rotating_family_matrix("nonhomogeneous", mean_field=True)
+    Mh = d.rotating_family_matrix("homogeneous", mean_field=True)
+    N = 37
+    M = Mnh + (Mnh - Mh) / (N - 1)
+    vals = {d.a: 2.0, d.tau: 2.0, d.m: 1.0, d.alpha: 1.0, d.beta: 1.0, d.Omega: ST.Omega, d.R: ST.R}
+    detf = sp.lambdify(d.lam, M.det().subs(vals), "numpy")
+    fN = rotating_nonhomogeneous_finite_n()
+    zs = [0.3 + 0.5j, -0.2 + 1.1j, 0.8 - 0.4j]
+    r = [complex(detf(z)) / complex(fN(z, N=N, **P)) for z in zs]
+    assert np.allclose(r, r[0], rtol=1e-9)
+
+
+def test_roots_converge_to_quartic_roots():
+    q = rotating_nonhomogeneous()
+    P4 = sp.Poly(d.rotating_quartic(True), d.lam)
+    vals = {d.a: 2.0, d.tau: 2.0, d.m: 1.0, d.alpha: 1.0, d.Omega: ST.Omega}
+    roots4 = np.roots([complex(c.subs(vals)) for c in P4.all_coeffs()])
+    fN = rotating_nonhomogeneous_finite_n()
+    for N, tol in ((1000, 5e-2), (100000, 5e-4)):
+        for z0 in roots4:
+            z = complex(z0)
+            for _ in range(50):
+                dz = complex(fN(z, N=N, **P)) / complex(fN.dlam(z, N=N, **P))
+                z -= dz
+                if abs(dz) < 1e-14:
+                    break
+            assert abs(z - z0) < tol * max(1, abs(z0))
+    assert abs(q(roots4[0], **P)) < 1e-8 * abs(q(1.0, **P))
