@@ -1,0 +1,510 @@
+"""Codimension-two points and turning points of the swarm's curves, refined and verified in mpmath.
+
+:func:`special_points` takes every special point that the continued curves
+(:func:`~ddecont.models.swarm.curves.swarm_curve`: ``rotating-saddle-node``,
+``rotating-double-hopf``, ``rotating-hopf``, ``ring-hopf``) report in the
+region, plus the crossings and turning points of every ring Hopf family there,
+and for each one
+
+1. solves its defining system (:mod:`.special_systems`) by Newton's method in
+   mpmath (:func:`ddecont.verify.mp_newton`) at ``digits + 10`` digits and
+   rounds the result to ``digits`` significant digits;
+2. evaluates the residual of the defining system at the rounded values (at
+   ``digits + 20`` digits): it must be below ``10**(5 - digits)``;
+3. lists the roots on the imaginary axis (:mod:`.special_roots`: all roots of
+   the quartic, or all candidates ``|P(i w)| = |Q(i w)|`` of the ring) with
+   multiplicities confirmed by high-precision Taylor coefficients, and checks
+   them against what the defining conditions imply (e.g. a zero-Hopf point
+   ``c0 = c3 = 0``: ``lam = 0`` double, since ``c1 = kappa c3 = 0`` too, and
+   ``+-i sqrt(c2)/m``, nothing else); double precision argument-principle
+   counts (:func:`ddecont.roots.count_unstable`) are a second opinion, and for
+   the rotating state the homogeneous family (neutral roots divided out) is
+   counted too;
+4. counts unstable roots on each side: at offsets ``r`` along the normal of
+   every curve through the point (``r = 1e-5 max(1, a)``; four quadrants at a
+   crossing of two curves).
+
+A point failing any check is kept with ``verified: false`` and its reasons.
+
+Rotating points are for the non-homogeneous family (Eq. 11) of the primary
+branch (``Omega tau`` in ``(2 pi n, 2 pi (n + 1))``, ``n = branch``); ring points
+for the first harmonic (Eq. 6), ``omega`` in the co-rotating frame.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+import mpmath
+import numpy as np
+
+from ..._validation import check_params
+from ...errors import DdecontError
+from ...verify import mp_newton
+from . import special_roots as sr
+from . import special_systems as ss
+from .characteristic import ring_first_harmonic, rotating_homogeneous, rotating_nonhomogeneous
+from .diagram import DEFAULT_RANGE
+
+__all__ = ["SpecialPoints", "special_points", "LOCUS_CONDITION"]
+
+#: The condition ``h`` of each rotating locus ``{Eq. 8, h = 0}``.
+LOCUS_CONDITION = {"rotating-saddle-node": "c0", "rotating-double-hopf": "c3",
+                   "rotating-hopf": "hopf"}
+_CURVE_OF = {v: k for k, v in LOCUS_CONDITION.items()}
+_ORDER = ("c0", "c3", "hopf", "disc", "c2")
+OFFSET = 1e-5
+
+
+class SpecialPoints:
+    """Verified special points of the swarm's diagram.
+
+    Attributes
+    ----------
+    points : list of dict
+        ``{"type", "curve", "curves", "a", "tau", ..., "residual", "verified",
+        "reasons", "axis_roots", "unstable_sides", ...}``; coordinates as
+        decimal strings of ``digits`` significant digits.
+    params : dict
+        ``m, alpha, beta, a_min, a_max, tau_max, branch``.
+    digits : int
+    info : dict
+        Timings and messages of the curve computations.
+    """
+
+    def __init__(self, points, params, digits, info=None):
+        self.points = list(points)
+        self.params = dict(params)
+        self.digits = int(digits)
+        self.info = dict(info or {})
+
+    def __len__(self):
+        return len(self.points)
+
+    def __iter__(self):
+        return iter(self.points)
+
+    def of_type(self, kind: str) -> list:
+        """The points of one ``type``."""
+        return [p for p in self.points if p["type"] == kind]
+
+    @property
+    def all_verified(self) -> bool:
+        return all(p["verified"] for p in self.points)
+
+    def to_dict(self) -> dict:
+        from ...cli._common import to_jsonable
+        return to_jsonable({"points": self.points, "params": self.params, "digits": self.digits,
+                            "info": self.info})
+
+    def to_json(self, **kw) -> str:
+        return json.dumps(self.to_dict(), **kw)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "SpecialPoints":
+        return cls(d["points"], d["params"], d["digits"], d.get("info"))
+
+    @classmethod
+    def from_json(cls, text: str) -> "SpecialPoints":
+        return cls.from_dict(json.loads(text))
+
+    def __repr__(self):
+        items = ", ".join(f"{p['type']}@a={p['a'][:10]}" + ("" if p["verified"] else "(unverified)")
+                          for p in self.points)
+        return f"SpecialPoints({len(self.points)} points, digits={self.digits}: [{items}])"
+
+
+# ------------------------------------------------------------------------------ candidates
+def _rotating_spec(kind, s):
+    """``(spec, type)`` of a special point reported on a rotating locus, or None."""
+    h = LOCUS_CONDITION[kind]
+    if s["type"] == "turning-point":
+        return ("turning", h), "turning-point"
+    other = None
+    if s["type"] == "zero-hopf":
+        other = LOCUS_CONDITION.get(s.get("with"))
+    elif s["type"] == "type-change":
+        cond = s.get("condition", "")
+        other = ("disc" if "c2^2" in cond else "c2" if "c2 = 0" in cond
+                 else "hopf" if "kappa" in cond else "c3" if "c3" in cond else None)
+    if other is None or other == h:
+        return None
+    pair = tuple(sorted((h, other), key=_ORDER.index))
+    return ("crossing",) + pair, s["type"]
+
+
+def _rotating_candidates(p, progress):
+    from .curves import swarm_curve
+    out, msgs = [], []
+    for kind in LOCUS_CONDITION:
+        c = swarm_curve(kind, p["a_min"], p["a_max"], m=p["m"], alpha=p["alpha"], beta=p["beta"],
+                        tau_max=p["tau_max"], branch=p["branch"], progress=progress)
+        if c.message:
+            msgs.append(c.message)
+        for s in c.special_points:
+            got = _rotating_spec(kind, s)
+            if got is None:
+                msgs.append(f"{kind}: special point {s['type']} at a={s['a']:.6g} has no "
+                            f"defining system here; skipped")
+                continue
+            spec, typ = got
+            curves = [_CURVE_OF[h] for h in spec[1:] if h in _CURVE_OF]
+            out.append({"state": "rotating", "spec": spec, "type": typ, "curves": curves,
+                        "guess": [s["a"], s["tau"], s["Omega"]], "reported_on": [kind]})
+    return out, msgs
+
+
+def _ring_candidates(p, progress):
+    from ...bifurcation import intersect_polylines
+    from .curves import swarm_curve
+    c = swarm_curve("ring-hopf", p["a_min"], p["a_max"], m=p["m"], alpha=p["alpha"],
+                    beta=p["beta"], tau_max=p["tau_max"], progress=progress)
+    out = []
+    for s in c.special_points:
+        if s["type"] == "double-hopf":
+            out.append({"state": "ring", "spec": ("ring-double-hopf",), "type": "double-hopf",
+                        "curves": ["ring-hopf"], "on_envelope": True,
+                        "families": list(s.get("families", [])),
+                        "guess": [s["a"], s["tau"]] + list(s["omegas"]), "reported_on": ["ring-hopf"]})
+    fams = c.info.get("hopf_families", [])
+    arrs = [np.array([[q["a"], q["tau"], q["omega"]] for q in f]) for f in fams]
+    for i, A in enumerate(arrs):
+        if len(A) > 2:  # turning points in a: sign changes of the a-increments
+            da = np.diff(A[:, 0])
+            for j in np.nonzero(np.sign(da[:-1]) * np.sign(da[1:]) < 0)[0]:
+                q = A[j + 1]
+                out.append({"state": "ring", "spec": ("ring-turning",), "type": "turning-point",
+                            "curves": ["ring-hopf"], "families": [i], "on_envelope": False,
+                            "guess": [q[0], q[1], q[2]], "reported_on": ["ring-hopf families"]})
+        for k in range(i + 1, len(arrs)):
+            B = arrs[k]
+            for i0, j0, u, v, _ in intersect_polylines(A[:, :2], B[:, :2]):
+                x1 = (1 - u) * A[i0] + u * A[i0 + 1]
+                x2 = (1 - v) * B[j0] + v * B[j0 + 1]
+                out.append({"state": "ring", "spec": ("ring-double-hopf",), "type": "double-hopf",
+                            "curves": ["ring-hopf"], "families": [i, k], "on_envelope": False,
+                            "guess": [0.5 * (x1[0] + x2[0]), 0.5 * (x1[1] + x2[1]), x1[2], x2[2]],
+                            "reported_on": ["ring-hopf families"]})
+    return out, [c.message] if c.message else []
+
+
+# ------------------------------------------------------------------------------ refinement
+def _system(spec):
+    if spec[0] == "turning":
+        return ss.rotating_turning_system(spec[1])
+    if spec[0] == "crossing":
+        return ss.rotating_crossing_system(spec[1], spec[2])
+    if spec[0] == "ring-double-hopf":
+        return ss.ring_double_hopf_system(ring_first_harmonic())
+    return ss.ring_turning_system(ring_first_harmonic())
+
+
+def _mp_params(cand, p):
+    m, al, be = (mpmath.mpf(str(p[k])) for k in ("m", "alpha", "beta"))
+    return (m, al) if cand["state"] == "rotating" else (m, al, be)
+
+
+def _solve(cand, p, digits):
+    """Newton at ``digits + 10``; returns ``(x_full, x_rounded, newton, residual)``."""
+    system = _system(cand["spec"])
+    with mpmath.workdps(digits + 20):
+        par = _mp_params(cand, p)
+        nr = mp_newton(lambda x: system.F(x, par), lambda x: system.J(x, par), cand["guess"],
+                       dps=digits + 10)
+        xr = [mpmath.mpf(mpmath.nstr(v, digits)) for v in nr.x]
+        res = max(abs(v) for v in system.F(xr, par))
+    return system, nr, xr, res
+
+
+def _expected_rotating(spec, x, par, tol):
+    """Axis roots the defining conditions imply: list of ``(lam, multiplicity)``."""
+    conds = set(spec[1:])
+    c4, c2, c1, c0, kap = ss.rotating_eval(("c4", "c2", "c1", "c0", "kappa"), x, par)
+    roots = []
+    if "c3" in conds:  # c3 = c1 = 0: m^2 lam^4 + c2 lam^2 + c0, lam = i w, W = w^2
+        Ws = sr.cluster_roots(mpmath.polyroots([c4, -c2, c0], extraprec=200), tol)
+        for W, k in Ws:
+            if abs(mpmath.im(W)) < tol and mpmath.re(W) > -tol:
+                if abs(W) < tol:
+                    roots.append((mpmath.mpc(0), 2 * k))
+                else:
+                    w = mpmath.sqrt(mpmath.re(W))
+                    roots += [(mpmath.mpc(0, w), k), (mpmath.mpc(0, -w), k)]
+        return roots
+    if "c0" in conds:
+        roots.append((mpmath.mpc(0), 2 if abs(c1) < tol else 1))
+    if "hopf" in conds:
+        w = mpmath.sqrt(kap)
+        roots += [(mpmath.mpc(0, w), 1), (mpmath.mpc(0, -w), 1)]
+    return roots
+
+
+def _compare(found, expected, tol):
+    """Reasons why the found axis roots differ from the expected ones (empty when they agree)."""
+    reasons, used = [], set()
+    for lam, k in expected:
+        hit = [i for i, e in enumerate(found)
+               if abs(mpmath.mpc(mpmath.mpf(e["re"]), mpmath.mpf(e["im"])) - lam) < tol]
+        if not hit:
+            reasons.append(f"expected root {mpmath.nstr(lam, 8)} (x{k}) not found on the axis")
+            continue
+        used.update(hit)
+        if found[hit[0]]["multiplicity"] != k:
+            reasons.append(f"root {mpmath.nstr(lam, 8)}: multiplicity "
+                           f"{found[hit[0]]['multiplicity']}, expected {k}")
+    extra = [e for i, e in enumerate(found) if i not in used and not e["neutral"]]
+    for e in extra:
+        reasons.append(f"unexpected root on the axis: {e['re'][:10]} + {e['im'][:12]} i")
+    return reasons
+
+
+def _second_opinion(cf, kw, found):
+    """count_unstable (double precision) at the point: its on-axis roots vs the mpmath ones."""
+    from ...roots import count_unstable
+    try:
+        r = count_unstable(cf, **kw)
+    except (DdecontError, ValueError) as exc:
+        return {"family": cf.name, "method": "count_unstable", "agrees": None,
+                "message": str(exc).splitlines()[0]}
+    key = lambda z: (z.imag, z.real)  # noqa: E731
+    mine = sorted((complex(float(e["re"]), float(e["im"])) for e in found if not e["neutral"]
+                   for _ in range(e["multiplicity"])), key=key)
+    theirs = sorted((z for z, k in r.on_axis for _ in range(k)), key=key)
+    agrees = len(mine) == len(theirs) and all(abs(u - v) < 1e-6 * max(1, abs(u))
+                                              for u, v in zip(mine, theirs))
+    return {"family": cf.name, "method": "count_unstable", "unstable": r.count,
+            "on_axis": [[z.real, z.imag, k] for z, k in r.on_axis], "agrees": bool(agrees)}
+
+
+def _unit(v):
+    n = math.hypot(*v)
+    return (v[0] / n, v[1] / n) if n > 0 else (0.0, 0.0)
+
+
+def _orient(n):
+    """Normal oriented towards larger tau (towards larger a where it is horizontal)."""
+    if abs(n[1]) > 1e-8 and n[1] < 0 or abs(n[1]) <= 1e-8 and n[0] < 0:
+        return (-n[0], -n[1])
+    return n
+
+
+def _sides(normals, a0, count):
+    """Counts at offsets ``v`` with ``n_k . v = +-r`` for every curve ``k`` through the point.
+
+    One curve: ``x0 +- r n``; two curves: the four quadrants, each offset at
+    distance ``r`` from both tangent lines (``r = OFFSET max(1, |a0|)``).
+    """
+    r = OFFSET * max(1.0, abs(a0))
+    names = list(normals)
+    out = []
+    signs = [(1,), (-1,)] if len(names) == 1 else [(1, 1), (1, -1), (-1, 1), (-1, -1)]
+    for sg in signs:
+        if len(names) == 1:
+            v = (sg[0] * r * normals[names[0]][0], sg[0] * r * normals[names[0]][1])
+        else:
+            v = np.linalg.solve(np.array([normals[nm] for nm in names]), r * np.array(sg, float))
+        res = count(float(v[0]), float(v[1]))
+        out.append({"side": {nm: ("+" if s > 0 else "-") for s, nm in zip(sg, names)},
+                    "da": float(v[0]), "dtau": float(v[1]),
+                    "unstable": None if res is None else res["unstable"]})
+    return out
+
+
+def _rotating_sides(cand, x, par, digits, branch):
+    normals = {}
+    for h in cand["spec"][1:]:
+        if h in _CURVE_OF:
+            ta, tt = (float(t) for t in ss.rotating_tangent(h, x, par))
+            normals[_CURVE_OF[h]] = _orient(_unit((-tt, ta)))
+    a0 = float(x[0])
+
+    def count(da, dt):
+        return sr.rotating_count(x[0] + da, x[1] + dt, x[2], par, digits, branch)
+    return normals, _sides(normals, a0, count)
+
+
+def _ring_sides(cand, x, par):
+    a, tau = x[0], x[1]
+    normals = {}
+    for j, w in enumerate(x[2:]):
+        ta, tt = (float(t) for t in ss.ring_tangent(ring_first_harmonic(), w, a, tau, par))
+        fam = cand.get("families", [j])
+        normals[f"ring-hopf family {fam[j] if j < len(fam) else j}"] = _orient(_unit((-tt, ta)))
+
+    def count(da, dt):
+        return sr.ring_count(float(a) + da, float(tau) + dt, par)
+    return normals, _sides(normals, float(a), count)
+
+
+def _refine(cand, p, digits):
+    with mpmath.workdps(digits + 10):
+        return _refine_at(cand, p, digits)
+
+
+def _refine_at(cand, p, digits):
+    t0 = time.perf_counter()
+    system, nr, xr, res = _solve(cand, p, digits)
+    reasons = []
+    if not nr.converged:
+        reasons.append(f"Newton did not converge: {nr.message} (residual {mpmath.nstr(nr.residual, 3)})")
+    target = mpmath.mpf(10) ** (5 - digits)
+    if not res < target:
+        reasons.append(f"residual {mpmath.nstr(res, 3)} not below 1e{5 - digits}")
+    moved = max(abs(float(v) - g) for v, g in zip(nr.x, cand["guess"]))
+    if moved > 1e-3 * max(1.0, max(abs(g) for g in cand["guess"])):
+        reasons.append(f"refined point moved {moved:.3g} from the curve's estimate")
+    a, tau = nr.x[0], nr.x[1]
+    if not (p["a_min"] <= a <= p["a_max"] and 0 < tau <= p["tau_max"]):
+        reasons.append("refined point lies outside the region")
+    pt = {"type": cand["type"], "curve": cand["curves"][0], "curves": cand["curves"],
+          "state": cand["state"], "conditions": list(system.equations),
+          "a": sr.mp_str(a, digits), "tau": sr.mp_str(tau, digits)}
+    tol = mpmath.mpf(10) ** (-digits / 4)
+    if reasons and (not nr.converged or "outside" in reasons[-1]):
+        pt.update({"residual": float(res), "newton_iterations": nr.iterations, "verified": False,
+                   "reasons": reasons + ["axis roots and side counts not computed"],
+                   "axis_roots": [], "axis_check": [], "normals": {}, "unstable_sides": [],
+                   "reported_on": cand["reported_on"], "seconds": time.perf_counter() - t0})
+        return pt
+    with mpmath.workdps(digits + 10):
+        par = _mp_params(cand, p)
+        if cand["state"] == "rotating":
+            x = nr.x
+            pt["Omega"] = sr.mp_str(x[2], digits)
+            R2, = ss.rotating_eval(("R2",), x, par)
+            pt["R2"] = sr.mp_str(R2 / mpmath.mpf(str(p["beta"])), digits)
+            if not R2 > 0:
+                reasons.append("no rotating state here (R^2 <= 0)")
+            if not 2 * mpmath.pi * p["branch"] < x[2] * x[1] < 2 * mpmath.pi * (p["branch"] + 1):
+                reasons.append("Omega tau outside the branch")
+            axis, others, ok = sr.rotating_axis_roots(x, par, digits, digits)
+            expected = _expected_rotating(cand["spec"], x, par, tol)
+            kw = {"a": float(x[0]), "tau": float(x[1]), "Omega": float(x[2]), "m": p["m"],
+                  "alpha": p["alpha"], "beta": p["beta"]}
+            checks = [_second_opinion(rotating_nonhomogeneous(), kw, axis),
+                      _second_opinion(rotating_homogeneous(), kw, [])]
+            normals, sides = _rotating_sides(cand, x, par, digits, p["branch"])
+            pt["zero_root_multiplicity"] = sum(
+                e["multiplicity"] for e in axis
+                if abs(mpmath.mpc(mpmath.mpf(e["re"]), mpmath.mpf(e["im"]))) < tol)
+        else:
+            x = nr.x
+            if cand["spec"][0] == "ring-double-hopf":
+                pt["omegas"] = [sr.mp_str(w, digits) for w in x[2:]]
+                pt["omegas_lab"] = [sr.mp_str(w + mpmath.sqrt(a / par[0]), digits) for w in x[2:]]
+                if abs(x[2] - x[3]) < tol:
+                    reasons.append("omega1 = omega2: the same Hopf pair twice")
+            else:
+                pt["omega"] = sr.mp_str(x[2], digits)
+            pt["families"] = cand.get("families", [])
+            pt["on_envelope"] = bool(cand.get("on_envelope", False))
+            axis, ok = sr.ring_axis_roots(a, tau, par, digits, digits)
+            expected = [(mpmath.mpc(0, w), 1) for w in x[2:]]
+            kw = {"a": float(a), "tau": float(tau), "m": p["m"], "alpha": p["alpha"],
+                  "beta": p["beta"]}
+            checks = [_second_opinion(ring_first_harmonic(), kw, axis)]
+            normals, sides = _ring_sides(cand, x, par)
+    if not ok:
+        reasons.append("cluster sizes and Taylor multiplicities of the axis roots disagree")
+    reasons += _compare(axis, expected, tol)
+    for c in checks:
+        if c.get("agrees") is False:
+            reasons.append(f"count_unstable ({c['family']}) sees other roots on the axis")
+    pt.update({"residual": float(res), "newton_iterations": nr.iterations,
+               "verified": not reasons, "reasons": reasons, "axis_roots": axis,
+               "axis_check": checks, "normals": {k: list(v) for k, v in normals.items()},
+               "unstable_sides": sides, "reported_on": cand["reported_on"],
+               "seconds": time.perf_counter() - t0})
+    return pt
+
+
+def _merge(cands, tol=1e-6):
+    """Merge candidates with the same defining system and nearby guesses."""
+    out = []
+    for c in cands:
+        for o in out:
+            if o["spec"] == c["spec"] and max(abs(u - v) for u, v in zip(o["guess"][:2], c["guess"][:2])) < tol:
+                o["reported_on"] = sorted(set(o["reported_on"] + c["reported_on"]))
+                o["on_envelope"] = o.get("on_envelope", False) or c.get("on_envelope", False)
+                break
+        else:
+            out.append(dict(c))
+    return out
+
+
+def _dedupe(points, digits):
+    """Drop refined points that coincide (same type, a, tau to ``digits - 5`` digits)."""
+    out = []
+    with mpmath.workdps(digits + 10):
+        tol = mpmath.mpf(10) ** (5 - digits)
+        for q in points:
+            dup = next((o for o in out if o["type"] == q["type"] and o["state"] == q["state"]
+                        and all(abs(mpmath.mpf(o[k]) - mpmath.mpf(q[k]))
+                                < tol * max(1, abs(mpmath.mpf(q[k]))) for k in ("a", "tau"))),
+                       None)
+            if dup is None:
+                out.append(q)
+                continue
+            dup["reported_on"] = sorted(set(dup["reported_on"] + q["reported_on"]))
+            if q.get("on_envelope"):
+                dup["on_envelope"] = True
+                dup["families"] = q.get("families", dup.get("families"))
+    return out
+
+
+def special_points(m=1.0, alpha=1.0, beta=1.0, a_min=DEFAULT_RANGE["a_min"],
+                   a_max=DEFAULT_RANGE["a_max"], tau_max=DEFAULT_RANGE["tau_max"], *, digits=30,
+                   branch=0, progress=None) -> SpecialPoints:
+    """Every codimension-two point and curve turning point in the region, to ``digits`` digits.
+
+    Parameters
+    ----------
+    m, alpha, beta : float
+        Model parameters of Eq. (1).
+    a_min, a_max, tau_max : float
+        The region ``a_min <= a <= a_max``, ``0 < tau <= tau_max`` (default:
+        the diagram's, :data:`~ddecont.models.swarm.diagram.DEFAULT_RANGE`).
+    digits : int
+        Significant digits of the results (15 to 500).
+    branch : int
+        Rotating-state branch.
+    progress : callable, optional
+
+    Returns
+    -------
+    SpecialPoints
+
+    Raises
+    ------
+    ValueError
+        Bad parameters (the message names the parameter).
+    """
+    p = check_params(m=m, alpha=alpha, beta=beta, a_min=a_min, a_max=a_max, tau_max=tau_max)
+    if not p["a_min"] < p["a_max"]:
+        raise ValueError(f"parameter 'a_min' must be smaller than a_max, got a_min={a_min!r}, "
+                         f"a_max={a_max!r}")
+    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) \
+            or not 15 <= digits <= 500:
+        raise ValueError(f"parameter 'digits' must be an integer from 15 to 500, got {digits!r}")
+    if isinstance(branch, bool) or int(branch) != branch or branch < 0:
+        raise ValueError(f"parameter 'branch' must be a non-negative integer, got {branch!r}")
+    p["branch"] = int(branch)
+    digits = int(digits)
+    t0 = time.perf_counter()
+    rot, msgs1 = _rotating_candidates(p, progress)
+    ring, msgs2 = _ring_candidates(p, progress)
+    t1 = time.perf_counter()
+    cands = _merge(rot) + _merge(ring)
+    points = []
+    for c in cands:
+        if progress:
+            progress(f"refining {c['type']} on {c['curves'][0]} near a={c['guess'][0]:.6g}")
+        points.append(_refine(c, p, digits))
+    points = _dedupe(points, digits)
+    points.sort(key=lambda q: (q["state"] != "rotating", float(q["a"])))
+    info = {"seconds_curves": t1 - t0, "seconds_refine": time.perf_counter() - t1,
+            "messages": [s for s in msgs1 + msgs2 if s], "offset": OFFSET,
+            "axis_tolerance": f"1e-{digits / 4:g}"}
+    return SpecialPoints(points, p, digits, info)
