@@ -384,7 +384,7 @@ class CharacteristicFunction:
 
         Writing ``f = c_0(lam) + sum_k c_k(lam) exp(-lam d_k)`` with
         ``deg c_k < deg c_0 = n`` (retarded) and ``d_k >= 0``, on
-        ``Re lam >= 0`` one has ``|exp(-lam d_k)| <= 1`` and so
+        ``Re lam >= 0`` one has ``|exp(-lam d_k)| <= 1`` and so::
 
             |f| >= |a_n| |lam|^n - sum_{j<n} b_j |lam|^j,
             b_j = |a_j| + sum_k |c_{k,j}|,

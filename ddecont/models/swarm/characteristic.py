@@ -1,14 +1,12 @@
 """The swarm's characteristic functions as :class:`~ddecont.characteristic.CharacteristicFunction`.
 
 Generated from the symbolic derivation (:mod:`.derivation`, :mod:`.conditions`),
-never typed in.  Families:
+never typed in.  Families::
 
-=====================  ====================================================  ==========================
-``ring/first-harmonic``  Eq. (6) times its denominators (complex coefficients)  neutral: ``-i sqrt(a/m)``
-``ring/other-harmonics`` ``lam (m lam^3 + 2 alpha lam^2 + 4 a lam + 4 a alpha/m)`` neutral: ``0``
-``rotating/nonhomogeneous`` quartic, Eq. (11) times denominators             none
-``rotating/homogeneous``    keeps ``exp(-lam tau)`` (centre-of-mass family)    ``0, +-i Omega``
-=====================  ====================================================  ==========================
+    ring/first-harmonic       Eq. (6) times its denominators (complex coefficients)   neutral: -i sqrt(a/m)
+    ring/other-harmonics      lam (m lam^3 + 2 alpha lam^2 + 4 a lam + 4 a alpha/m)   neutral: 0
+    rotating/nonhomogeneous   quartic, Eq. (11) times its denominators                 none
+    rotating/homogeneous      keeps exp(-lam tau) (centre-of-mass family)              neutral: 0, +-i Omega
 
 Parameters of every function: ``a, tau, m, alpha, beta`` (defaults
 ``m = alpha = beta = 1``) and, for the rotating state, ``Omega`` (solve Eq. 8
