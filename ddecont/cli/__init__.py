@@ -26,6 +26,8 @@ SUBCOMMANDS = [
     "model_commands",
     "curve",
     "diagram",
+    "points",
+    "transitions",
 ]
 
 
