@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import json
-import math
 import sys
 
-import numpy as np
+from .._json import to_jsonable
 
 __all__ = ["add_swarm_params", "swarm_params", "emit_json", "to_jsonable", "positive_float"]
 
@@ -43,26 +42,6 @@ def swarm_params(args, *, a_tau: bool = True) -> dict:
                 raise ValueError(f"parameter {k!r} is required (--{k})")
             out[k] = v
     return out
-
-
-def to_jsonable(obj):
-    """Convert numpy scalars/arrays, complex numbers and non-finite floats for JSON."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (complex, np.complexfloating)):
-        return [to_jsonable(float(obj.real)), to_jsonable(float(obj.imag))]
-    if isinstance(obj, (float, np.floating)):
-        x = float(obj)
-        return x if math.isfinite(x) else None
-    return obj
 
 
 def emit_json(obj) -> None:

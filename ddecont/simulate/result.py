@@ -7,27 +7,11 @@ import math
 
 import numpy as np
 
+from .._json import to_jsonable
 from .kernel import OBSERVABLE_COLUMNS
 from .observables import GrowthFit
 
 __all__ = ["SimulationResult", "to_jsonable"]
-
-
-def to_jsonable(obj):
-    """numpy scalars/arrays -> Python, non-finite floats -> None (strict JSON)."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, (float, np.floating)):
-        return _f(obj)
-    return obj
 
 
 def _f(x):

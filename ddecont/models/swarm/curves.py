@@ -89,7 +89,7 @@ class SwarmCurve:
         return np.array(a[:-1] if a else []), np.array(t[:-1] if t else [])
 
     def to_dict(self) -> dict:
-        from ...cli._common import to_jsonable
+        from ..._json import to_jsonable
         return to_jsonable({"kind": self.kind, "params": self.params, "points": self.points,
                             "special_points": self.special_points, "branches": self.branches,
                             "segments": self.segments, "status": self.status,

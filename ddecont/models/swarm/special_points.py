@@ -95,7 +95,7 @@ class SpecialPoints:
         return all(p["verified"] for p in self.points)
 
     def to_dict(self) -> dict:
-        from ...cli._common import to_jsonable
+        from ..._json import to_jsonable
         return to_jsonable({"points": self.points, "params": self.params, "digits": self.digits,
                             "info": self.info})
 
