@@ -45,7 +45,7 @@ from ...characteristic import LAM
 from ...errors import RootCountError, StateDoesNotExist
 from ...roots import count_unstable, count_unstable_grid
 from ...roots.unstable import AXIS_TOL
-from ._rightmost import rightmost_root
+from ...roots.rightmost_bracket import rightmost_root
 from .characteristic import FAMILIES, characteristic_function, symbolic_family
 from .states import rotating_state
 from .stability_result import FamilyStability, StabilityMap, StabilityResult

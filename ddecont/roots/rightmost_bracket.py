@@ -1,6 +1,6 @@
 """The rightmost non-neutral root of a retarded characteristic function, by counting.
 
-Model-free (a candidate for :mod:`ddecont.roots`).  :func:`ddecont.roots.rightmost`
+:func:`ddecont.roots.rightmost`
 locates *every* root in a strip ``Re lam > -sigma``; for long delays that strip
 holds many roots (the asymptotic chains approach the axis) and the search
 costs 10^5-10^6 evaluations.  Here only the rightmost root is located:
@@ -15,8 +15,7 @@ costs 10^5-10^6 evaluations.  Here only the rightmost root is located:
 3. those roots are isolated in the thin rectangle ``[lo, hi] x [-R, R]``
    (``R`` from the modulus bound at ``lo``) by halving boxes with certified
    counts (:func:`~ddecont.roots.count_zeros`) until each holds one root,
-   which Newton's method then converges to.  (:func:`~ddecont.roots.find_roots`
-   would do, but its Gauss-Legendre nodes are recomputed on every box.)
+   which Newton's method then converges to.
 """
 
 from __future__ import annotations
@@ -24,10 +23,11 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from ...characteristic import CharacteristicFunction, NeutralRoot
-from ...errors import RootCountError
-from ...roots import Rectangle, count_unstable, count_zeros
-from ...roots.unstable import _Deflated
+from ..characteristic import CharacteristicFunction, NeutralRoot
+from ..errors import RootCountError
+from .contours import Rectangle
+from .counting import count_zeros
+from .unstable import _Deflated, count_unstable
 
 __all__ = ["rightmost_root"]
 
