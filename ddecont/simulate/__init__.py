@@ -3,6 +3,9 @@
 * :func:`simulate` — one run from a named state (RK4 with Hermite history, numba kernel);
 * :mod:`.initial` — the ring (Eq. 7), the split ring, the rotating state (Eqs. 8-9), random;
 * :mod:`.observables` — order parameters, classification, spectra, growth rates;
+* :mod:`.switching` — noise-induced switches between ring and rotating states (hysteresis on the
+  polarization), escape rates;
+* :mod:`.transitions` — the transition tau by the paper's protocol or by growth rates;
 * :func:`run_sweep` — many runs through a ``concurrent.futures.Executor`` with a resumable
   JSON-lines results file.
 """
@@ -12,7 +15,9 @@ from .initial import InitialCondition, initial_condition, STATES
 from .observables import classify, growth_rate, peak_frequency, power_spectrum, GrowthFit
 from .result import SimulationResult
 from .sweep import run_sweep, sweep_points, read_results
+from .switching import Switching, detect_switches, polarization_switches
 
 __all__ = ["simulate", "choose_steps", "InitialCondition", "initial_condition", "STATES",
            "classify", "growth_rate", "peak_frequency", "power_spectrum", "GrowthFit",
-           "SimulationResult", "run_sweep", "sweep_points", "read_results"]
+           "SimulationResult", "run_sweep", "sweep_points", "read_results",
+           "Switching", "detect_switches", "polarization_switches"]
