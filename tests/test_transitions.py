@@ -234,3 +234,113 @@ def test_example_fast_writes_diagram_points(tmp_path, capsys):
         assert row["growth"]["simulated_time"] < row["classify"]["simulated_time"]
     assert abs(next(r for r in rows if r["state"] == "ring")["growth"]["tau_transition"]
                - ring_hopf(A_RING)[1]) < 1e-4
+
+
+# ------------------------------------------------------------------- finite N (exact Eq. 1)
+# Independent references for the exact form: the simulation's measured growth-rate zero, and a
+# bisection on the certified unstable-root count of the finite-N functions (not the Newton
+# continuation that finite_n_transition uses).  The mean-field values come from ring_hopf /
+# rotating_leading above.
+
+def _bisect_count(count_at, lo, hi, unstable_below, tol=1e-7):
+    """Switch of ``count_at(tau) > 0`` in ``[lo, hi]`` by bisection."""
+    assert (count_at(lo) > 0) == unstable_below and (count_at(hi) > 0) != unstable_below
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if (count_at(mid) > 0) == unstable_below:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _ring_count_n(a, N):
+    from ddecont.models.swarm.finite_n import ring_first_harmonic_finite_n, ring_state_finite_n
+    from ddecont.roots import count_unstable
+
+    cf = ring_first_harmonic_finite_n()
+
+    def count(tau):
+        W = ring_state_finite_n(a=a, tau=tau, N=N)["W"]
+        return count_unstable(cf, a=a, tau=tau, N=N, W=W).count
+    return count
+
+
+def test_exact_form_ring_n20_growth_zero_is_the_finite_n_prediction():
+    N = 20
+    tau_bis = _bisect_count(_ring_count_n(A_RING, N), 1.57, 1.66, unstable_below=False)
+    _, tau_mf = ring_hopf(A_RING)
+    res = find_transition("ring", A_RING, N=N, method="growth", mean_field=False)
+    assert res.prediction_basis == "finite N (exact Eq. 1, N = 20)"
+    assert abs(res.tau_predicted - tau_bis) < 1e-6          # the finite-N theory, at this N ...
+    assert abs(res.tau_predicted_mean_field - tau_mf) < 1e-6  # ... next to the N >> 1 one
+    # the exact N = 20 simulation crosses zero growth at the finite-N point, 0.05 off the N >> 1 one
+    assert abs(res.tau_transition - tau_bis) < 1e-3
+    assert abs(res.tau_transition - tau_mf) > 0.03
+    assert res.difference == pytest.approx(res.tau_transition - res.tau_predicted)
+    assert res.difference_mean_field == pytest.approx(res.tau_transition - tau_mf)
+    assert res.converged
+    d = res.to_json()
+    assert d["tau_predicted_mean_field"] == pytest.approx(tau_mf, abs=1e-6)
+    assert d["prediction"]["finite_n"]["counts"]["below"] == 0
+
+
+def test_finite_n_ring_prediction_tends_to_mean_field_like_one_over_n():
+    from ddecont.models.swarm.finite_n_curves import finite_n_transition
+
+    om_mf, tau_mf = ring_hopf(A_RING)
+    shifts = []
+    for N in (100, 1000, 10000):
+        r = finite_n_transition("ring", A_RING, N)
+        assert r.tau_mean_field == pytest.approx(tau_mf, abs=1e-7)
+        assert r.counts["below"] == 0 and r.counts["above"] > 0
+        shifts.append(r.tau - tau_mf)
+    assert shifts[0] > 0 and abs(shifts[2]) < 2e-4
+    assert 8 < shifts[0] / shifts[1] < 12 and 8 < shifts[1] / shifts[2] < 12   # O(1/N)
+    # bisection on the finite-N count at N = 100 agrees with the Newton point
+    tau_bis = _bisect_count(_ring_count_n(A_RING, 100), 1.5600, 1.5750, unstable_below=False)
+    assert abs(tau_mf + shifts[0] - tau_bis) < 1e-6
+
+
+def test_finite_n_split_ring_uses_the_ring_theory_and_small_n_falls_back():
+    from ddecont.simulate.transitions import predicted_transition_finite_n
+
+    t_ring, _ = predicted_transition_finite_n("ring", A_RING, 50)
+    t_split, info = predicted_transition_finite_n("ring-split", A_RING, 50)
+    assert t_split == t_ring and "ring's finite-N theory" in info["note"]
+    t2, info2 = predicted_transition_finite_n("ring", A_RING, 2)     # the exact ring needs N >= 3
+    assert t2 is None and "'N'" in info2["message"]
+
+
+def test_exact_form_rotating_n30_growth_zero_is_the_finite_n_prediction():
+    from ddecont.models.swarm.finite_n import rotating_nonhomogeneous_finite_n
+    from ddecont.models.swarm.states import rotating_state
+    from ddecont.roots import count_unstable
+
+    a, N = 3.5, 30
+    cf = rotating_nonhomogeneous_finite_n()
+
+    def count(tau):
+        return count_unstable(cf, a=a, tau=tau, N=N, Omega=rotating_state(a=a, tau=tau).Omega).count
+
+    tau_bis = _bisect_count(count, 1.064, 1.08, unstable_below=True)
+    tau_mf = brentq(lambda t: rotating_leading(a, t), 1.04, 1.09, xtol=1e-12)
+    res = find_transition("rotating", a, N=N, method="growth", mean_field=False)
+    assert res.prediction_basis == "finite N (exact Eq. 1, N = 30)"
+    assert abs(res.tau_predicted - tau_bis) < 1e-6
+    assert abs(res.tau_predicted_mean_field - tau_mf) < 1e-5
+    # the two N >> 1 double-Hopf pairs cross separately at N = 30, within 1e-3 of each other
+    fin = res.prediction_info["finite_n"]
+    assert len(fin["crossings"]) == 2
+    assert abs(fin["crossings"][0]["tau"] - fin["crossings"][1]["tau"]) < 1e-3
+    assert abs(res.tau_transition - tau_bis) < 1e-3
+    assert abs(res.tau_transition - tau_mf) > 5e-3
+    assert res.slope < 0
+
+
+def test_mean_field_form_keeps_the_n_large_prediction():
+    res = find_transition("ring", A_RING, N=20, method="growth", mean_field=True,
+                          tau_lo=1.55, tau_hi=1.57, tol=5e-3)
+    assert res.prediction_basis == "mean-field (N >> 1)"
+    assert res.tau_predicted == res.tau_predicted_mean_field
+    assert abs(res.tau_predicted - ring_hopf(A_RING)[1]) < 1e-6

@@ -30,10 +30,19 @@ Two methods:
     less than ``tol``.  ``tau_transition`` is the zero of the secant through the final bracket
     (measured rates), no further run.  Ring: growth < 0 below; rotating: growth > 0 below.
 
-The prediction (``tau_predicted``) is the N >> 1 theory of the paper: the ring's Hopf curve
-(``ring-hopf``; also used for the split ring, which the paper says it approximates) or the
-rotating state's composite boundary (``rotating-boundary``), both from
-:func:`ddecont.models.swarm.curves.swarm_curve` at this ``a``.  There is no finite-N theory yet.
+The prediction (``tau_predicted``) depends on the simulated form:
+
+* ``mean_field=True`` (the N >> 1 form): the N >> 1 theory of the paper, the ring's Hopf curve
+  (``ring-hopf``; also used for the split ring, which the paper says it approximates) or the
+  rotating state's composite boundary (``rotating-boundary``), both from
+  :func:`ddecont.models.swarm.curves.swarm_curve` at this ``a``
+  (``prediction_basis = "mean-field (N >> 1)"``);
+* ``mean_field=False`` (the exact Eq. 1, the default): the finite-N theory at the run's ``N``,
+  :func:`ddecont.models.swarm.finite_n_curves.finite_n_transition`
+  (``prediction_basis = "finite N (exact Eq. 1, N = ...)"``; the split ring again uses the ring's
+  theory).  The N >> 1 value is reported as well (``tau_predicted_mean_field``).  Where the
+  finite-N theory has no answer (ring with ``N < 3``, no convergence) the N >> 1 prediction is
+  used and the basis says so.
 
 With ``out`` every run is appended to a JSON-lines file as soon as it finishes; calling
 :func:`find_transition` again with the same arguments replays the finished runs from the file
@@ -56,7 +65,7 @@ from .sweep import _repair_tail, point_key, read_results
 
 __all__ = ["find_transition", "predicted_transition", "TransitionResult", "STATES", "METHODS",
            "RETURNS_TO", "PREDICTION_BASIS", "DEFAULT_GROWTH_T_END", "DEFAULT_BRACKET",
-           "default_growth_t_end"]
+           "default_growth_t_end", "finite_n_basis", "predicted_transition_finite_n"]
 
 STATES = ("ring", "ring-split", "rotating")
 METHODS = ("classify", "growth")
@@ -65,6 +74,12 @@ RETURNS_TO = {"ring": "ring", "ring-split": "ring", "rotating": "rotating"}
 #: States stable at small tau (the rest are stable at large tau).
 STABLE_BELOW = {"ring": True, "ring-split": True, "rotating": False}
 PREDICTION_BASIS = "mean-field (N >> 1)"
+
+
+def finite_n_basis(N) -> str:
+    """``prediction_basis`` of the exact-form runs: ``"finite N (exact Eq. 1, N = ...)"``."""
+    return f"finite N (exact Eq. 1, N = {int(N)})"
+
 CURVE = {"ring": "ring-hopf", "ring-split": "ring-hopf", "rotating": "rotating-boundary"}
 #: Length of the growth-method runs in units of m/alpha.
 DEFAULT_GROWTH_T_END = 200.0
@@ -93,9 +108,15 @@ class TransitionResult:
     tau_transition : float
         Simulated transition (see the module docstring for the convention of each method).
     tau_predicted : float or None
-        N >> 1 prediction (``None`` where the curve has no point at this ``a``).
+        Prediction for the simulated form (``None`` where there is none at this ``a``): finite-N
+        theory at the run's ``N`` for the exact form, N >> 1 theory for the mean-field form
+        (``prediction_basis`` says which).
+    tau_predicted_mean_field : float or None
+        The N >> 1 prediction (equal to ``tau_predicted`` for the mean-field form).
     difference : float or None
         ``tau_transition - tau_predicted``.
+    difference_mean_field : float or None
+        ``tau_transition - tau_predicted_mean_field``.
     bracket : (float, float)
         Final ``(below, above)``: low-``tau`` outcome at ``below``, high-``tau`` outcome at ``above``.
     tau_uncertainty : float
@@ -114,7 +135,8 @@ class TransitionResult:
 
     def __init__(self, *, state, a, method, tau_transition, tau_predicted, bracket,
                  tau_uncertainty, slope, simulated_time, runs, parameters, converged,
-                 prediction_info):
+                 prediction_info, prediction_basis=PREDICTION_BASIS,
+                 tau_predicted_mean_field=None):
         self.state, self.a, self.method = state, float(a), method
         self.tau_transition = float(tau_transition)
         self.tau_predicted = None if tau_predicted is None else float(tau_predicted)
@@ -127,7 +149,11 @@ class TransitionResult:
         self.runs = list(runs)
         self.parameters = dict(parameters)
         self.converged = bool(converged)
-        self.prediction_basis = PREDICTION_BASIS
+        self.prediction_basis = prediction_basis
+        self.tau_predicted_mean_field = (None if tau_predicted_mean_field is None
+                                         else float(tau_predicted_mean_field))
+        self.difference_mean_field = (None if self.tau_predicted_mean_field is None
+                                      else self.tau_transition - self.tau_predicted_mean_field)
         self.prediction_info = dict(prediction_info)
         self.convention = CONVENTION[STABLE_BELOW[state]]
 
@@ -141,7 +167,9 @@ class TransitionResult:
         return to_jsonable({
             "state": self.state, "a": self.a, "method": self.method,
             "tau_transition": self.tau_transition, "tau_predicted": self.tau_predicted,
-            "difference": self.difference, "bracket": list(self.bracket),
+            "difference": self.difference,
+            "tau_predicted_mean_field": self.tau_predicted_mean_field,
+            "difference_mean_field": self.difference_mean_field, "bracket": list(self.bracket),
             "tau_uncertainty": self.tau_uncertainty, "slope": self.slope,
             "converged": self.converged, "convention": self.convention,
             "prediction_basis": self.prediction_basis, "prediction": self.prediction_info,
@@ -184,6 +212,34 @@ def predicted_transition(state, a, *, m=1.0, alpha=1.0, beta=1.0):
     p = pts[0]
     info["point"] = {k: p[k] for k in ("a", "tau", "omega", "omegas", "locus") if k in p}
     return float(p["tau"]), info
+
+
+def predicted_transition_finite_n(state, a, N, *, m=1.0, alpha=1.0, beta=1.0):
+    """Finite-N prediction (exact Eq. 1 with ``N`` agents) of the transition delay at ``a``.
+
+    Returns
+    -------
+    (tau or None, info dict)
+        ``info``: ``basis``, ``curve`` (the N >> 1 curve the search starts from), ``point``
+        (``tau``, ``omega``/``omegas`` of the finite-N crossing), ``finite_n``
+        (:meth:`~ddecont.models.swarm.finite_n_curves.FiniteNTransition.to_dict`), or ``message``
+        where the finite-N theory gives no answer.
+    """
+    from ..models.swarm.finite_n_curves import finite_n_transition
+
+    info = {"curve": CURVE[state], "basis": finite_n_basis(N)}
+    try:
+        r = finite_n_transition(state, a, N, m=m, alpha=alpha, beta=beta)
+    except (DdecontError, ValueError) as exc:
+        info["message"] = str(exc)
+        return None, info
+    info["note"] = r.note
+    pt = {"a": r.a, "tau": r.tau, "kind": r.kind, "omega": r.omega}
+    if state == "rotating":
+        pt["omegas"] = list(r.omegas)
+    info["point"] = pt
+    info["finite_n"] = r.to_dict()
+    return r.tau, info
 
 
 # ---------------------------------------------------------------------------- checks
@@ -352,8 +408,22 @@ def find_transition(state, a, *, N=600, t_end=20000, method="classify", mean_fie
     """
     p = _check(state, method, a, N, t_end, tol, seed, m, alpha, beta, tau_lo, tau_hi,
                growth_t_end)
-    tau_p, pinfo = predicted_transition(state, p["a"], m=p["m"], alpha=p["alpha"],
-                                        beta=p["beta"])
+    if out is not None:                      # before the (costly) predictions
+        d = os.path.dirname(os.fspath(out))
+        if d and not os.path.isdir(d):
+            raise ValueError(f"parameter 'out': no such directory {d!r}")
+    tau_mf, mfinfo = predicted_transition(state, p["a"], m=p["m"], alpha=p["alpha"],
+                                          beta=p["beta"])
+    tau_p, pinfo, basis = tau_mf, mfinfo, PREDICTION_BASIS
+    if not mean_field and tau_mf is not None:
+        tau_n, ninfo = predicted_transition_finite_n(state, p["a"], p["N"], m=p["m"],
+                                                     alpha=p["alpha"], beta=p["beta"])
+        if tau_n is not None:
+            tau_p, pinfo, basis = tau_n, ninfo, ninfo["basis"]
+            pinfo["mean_field"] = mfinfo
+        else:                                # no finite-N answer: say so, keep the N >> 1 one
+            pinfo = dict(mfinfo, finite_n_message=ninfo.get("message", ""))
+            basis = PREDICTION_BASIS + " (no finite-N prediction)"
     if p["tau_lo"] is None:
         if tau_p is None:
             raise ValueError(f"parameters 'tau_lo' and 'tau_hi' are required: no prediction at "
@@ -399,7 +469,8 @@ def find_transition(state, a, *, N=600, t_end=20000, method="classify", mean_fie
         state=state, a=p["a"], method=method, tau_transition=tau_t, tau_predicted=tau_p,
         bracket=(lo, hi), tau_uncertainty=unc, slope=slope,
         simulated_time=sum(r["result"]["simulated_time"] for r in run.runs), runs=run.runs,
-        parameters=params, converged=converged, prediction_info=pinfo)
+        parameters=params, converged=converged, prediction_info=pinfo,
+        prediction_basis=basis, tau_predicted_mean_field=tau_mf)
 
 
 def _bracket(run, high_side, lo, hi):
