@@ -115,3 +115,18 @@ def test_finite_n_theory_predicts_the_exact_n_simulation():
     assert abs(zN.real - z_mf.real) > 0.3 * z_mf.real  # the finite-N effect is large at N = 20 ...
     assert abs(run.growth_rate - zN.real) < 0.01 * zN.real  # ... and the theory captures it
     assert abs(run.peak_frequency - (s["W"] + zN.imag)) < 1e-3
+
+
+def test_declared_coefficient_symmetry_holds_numerically():
+    """The finite-N functions declare real_coefficients (True: rotating, False: ring) without a symbolic check."""
+    from ddecont.models.swarm.finite_n import ring_first_harmonic_finite_n, ring_state_finite_n
+
+    z = 0.37 + 0.81j
+    g = rotating_nonhomogeneous_finite_n()
+    assert g.real_coefficients
+    assert np.isclose(g(np.conj(z), N=30, **P), np.conj(g(z, N=30, **P)), rtol=1e-12)
+    f = ring_first_harmonic_finite_n()
+    s = ring_state_finite_n(a=2.0, tau=1.3, N=30)
+    p = dict(a=2.0, tau=1.3, N=30, W=s["W"])
+    assert not f.real_coefficients
+    assert not np.isclose(f(np.conj(z), **p), np.conj(f(z, **p)), rtol=1e-3)

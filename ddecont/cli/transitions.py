@@ -1,7 +1,8 @@
 """``ddecont transitions``: the delay at which a perturbed ring / rotating state changes stability.
 
 Simulation-determined transition at fixed ``a`` (paper's protocol ``--method classify``, or the
-zero of the measured growth rate ``--method growth``) next to the N >> 1 prediction; see
+zero of the measured growth rate ``--method growth``) next to the prediction: the finite-N theory at
+the run's N for the exact form (default), the N >> 1 theory with ``--mean-field``; see
 :mod:`ddecont.simulate.transitions` for the conventions.  ``--out FILE`` records every run as it
 finishes (JSON lines); running the same command again resumes from it.
 """

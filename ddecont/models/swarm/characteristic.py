@@ -14,7 +14,7 @@ with :func:`~ddecont.models.swarm.states.rotating_state`); ``R`` is
 eliminated with Eq. (9), so ``beta`` drops out of the rotating functions and
 the ring's (it only sets the length scale).
 
-The symbolic results are cached on disk (``$DDECONT_CACHE_DIR`` or
+The symbolic results (also those of :mod:`.finite_n`) are cached on disk (``$DDECONT_CACHE_DIR`` or
 ``~/.cache/ddecont``), keyed by a hash of the derivation's source and the
 sympy version; ``DDECONT_NO_CACHE=1`` disables the cache.
 """
@@ -46,7 +46,7 @@ FAMILIES = {
     ("rotating", "homogeneous"): "rotating state, homogeneous modes A_j = A, B_j = B (mean field)",
 }
 
-_SOURCES = ("derivation.py", "conditions.py", "characteristic.py")
+_SOURCES = ("derivation.py", "conditions.py", "characteristic.py", "finite_n.py")
 
 
 def _cache_path() -> Path | None:
@@ -114,6 +114,39 @@ def _plain(expr: sp.Expr) -> sp.Expr:
     return expr.subs({s: sp.Symbol(s.name) for s in expr.free_symbols})
 
 
+def load_cached(key: str):
+    """The record stored under ``key`` in the on-disk derivation cache, or ``None``."""
+    path = _cache_path()
+    if path is None or not path.exists():
+        return None
+    try:
+        return json.loads(path.read_text()).get(key)
+    except (OSError, ValueError):
+        return None
+
+
+def store_cached(key: str, record: dict) -> None:
+    """Store ``record`` (JSON-able, sympy objects as ``srepr`` strings) under ``key``, atomically.
+
+    A read-only cache location is not an error: the derivation is simply redone next time.
+    """
+    path = _cache_path()
+    if path is None:
+        return
+    try:
+        store = json.loads(path.read_text()) if path.exists() else {}
+    except (OSError, ValueError):
+        store = {}
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        store[key] = record
+        tmp = path.with_suffix(f".{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(store))
+        tmp.replace(path)
+    except OSError:
+        pass
+
+
 @lru_cache(maxsize=None)
 def symbolic_family(state: str, family: str) -> dict:
     """Symbolic data of a family: ``expr``, ``display`` (with ``R``), ``neutral`` (NeutralRoot list).
@@ -123,34 +156,18 @@ def symbolic_family(state: str, family: str) -> dict:
     if (state, family) not in FAMILIES:
         raise ValueError(f"unknown family {family!r} for state {state!r}; "
                          f"choose from {', '.join('/'.join(k) for k in FAMILIES)}")
-    path = _cache_path()
     key = f"{state}/{family}"
-    store = {}
-    if path is not None and path.exists():
-        try:
-            store = json.loads(path.read_text())
-        except (OSError, ValueError):
-            store = {}
-    if key in store:
-        rec = store[key]
+    rec = load_cached(key)
+    if rec is not None:
         return {"expr": sp.sympify(rec["expr"]), "display": sp.sympify(rec["display"]),
                 "neutral": [NeutralRoot(sp.sympify(n["value"]), n["multiplicity"], n["reason"])
                             for n in rec["neutral"]]}
     out = _derive(state, family)
     out = {"expr": _plain(out["expr"]), "display": _plain(out["display"]),
            "neutral": [NeutralRoot(_plain(n.value), n.multiplicity, n.reason) for n in out["neutral"]]}
-    if path is not None:
-        rec = {"expr": sp.srepr(out["expr"]), "display": sp.srepr(out["display"]),
-               "neutral": [{"value": sp.srepr(n.value), "multiplicity": n.multiplicity,
-                            "reason": n.reason} for n in out["neutral"]]}
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            store[key] = rec
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            tmp.write_text(json.dumps(store))
-            tmp.replace(path)
-        except OSError:
-            pass  # a read-only home is not an error: the derivation is simply redone next time
+    store_cached(key, {"expr": sp.srepr(out["expr"]), "display": sp.srepr(out["display"]),
+                       "neutral": [{"value": sp.srepr(n.value), "multiplicity": n.multiplicity,
+                                    "reason": n.reason} for n in out["neutral"]]})
     return out
 
 

@@ -31,6 +31,19 @@ __all__ = ["rotating_nonhomogeneous_finite_n", "ring_first_harmonic_finite_n", "
 _E = sp.Symbol("E_delay")
 
 
+def _cached(key: str, build) -> sp.Expr:
+    """``build()`` in plain symbols, through the on-disk derivation cache of :mod:`.characteristic`."""
+    from .characteristic import load_cached, store_cached
+
+    rec = load_cached(key)
+    if rec is not None:
+        return sp.sympify(rec["expr"])
+    expr = build()
+    expr = expr.subs({s: sp.Symbol(s.name) for s in expr.free_symbols})
+    store_cached(key, {"expr": sp.srepr(expr)})
+    return expr
+
+
 def _to_E(expr: sp.Expr) -> sp.Expr:
     """Write every ``exp(c lam + rest)`` as ``exp(rest) * E**(-c/tau)`` with ``E = exp(-lam tau)``."""
     def repl(arg):
@@ -84,10 +97,9 @@ def rotating_nonhomogeneous_finite_n() -> CharacteristicFunction:
     for ``N >> 1``).  Normalised up to a ``lam``-free factor only (its leading
     coefficient is a polynomial in ``N`` and ``Omega``; denominators cleared).
     """
-    expr = _rotating_finite_n_expr()
-    expr = expr.subs({s: sp.Symbol(s.name) for s in expr.free_symbols})
+    expr = _cached("finite-n/rotating/nonhomogeneous", _rotating_finite_n_expr)
     return CharacteristicFunction(expr, ("a", "tau", "m", "alpha", "beta", "Omega", "N"),
-                                  name="rotating nonhomogeneous (finite N)",
+                                  name="rotating nonhomogeneous (finite N)", real_coefficients=True,
                                   defaults={"m": 1.0, "alpha": 1.0, "beta": 1.0})
 
 
@@ -167,12 +179,13 @@ def ring_first_harmonic_finite_n() -> CharacteristicFunction:
     """
     from ...characteristic import NeutralRoot
 
-    terms = _ring_first_harmonic_terms()
-    expr = sum(c * sp.exp(-k * lam * tau) for k, c in terms.items())
-    expr = expr.subs({s: sp.Symbol(s.name) for s in expr.free_symbols})
+    def build():
+        return sum(c * sp.exp(-k * lam * tau) for k, c in _ring_first_harmonic_terms().items())
+
+    expr = _cached("finite-n/ring/first-harmonic", build)
     return CharacteristicFunction(expr, ("a", "tau", "m", "alpha", "beta", "N", "W"),
                                   [NeutralRoot(-sp.I * sp.Symbol("W"), 1, "translation of the whole swarm")],
-                                  name="ring first-harmonic (finite N)",
+                                  name="ring first-harmonic (finite N)", real_coefficients=False,
                                   defaults={"m": 1.0, "alpha": 1.0, "beta": 1.0})
 
 
