@@ -23,7 +23,8 @@ def register(subparsers) -> None:
                     "at which it does not return) or rotating state (stable above: smallest tau "
                     "at which it returns) changes stability, by bisection with classification "
                     "after --t-end (the paper's protocol) or from the zero of the measured "
-                    "growth rate (short runs), and compare with the N >> 1 prediction.")
+                    "growth rate (short runs), and compare with the prediction (finite-N theory "
+                    "for the exact form, N >> 1 theory with --mean-field).")
     p.add_argument("--state", required=True, choices=STATES, help="initial state")
     p.add_argument("--a", required=True, type=positive_float, help="coupling strength a > 0")
     add_swarm_params(p, a_tau=False)
