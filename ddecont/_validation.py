@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import numbers
 
-__all__ = ["check_positive", "check_finite", "check_params"]
+__all__ = ["check_positive", "check_finite", "check_params", "check_int"]
 
 
 def _as_float(name: str, value) -> float:
@@ -51,3 +51,19 @@ def check_positive(name: str, value) -> float:
 def check_params(**params) -> dict[str, float]:
     """Check that every keyword is a finite positive real; return them as floats."""
     return {k: check_positive(k, v) for k, v in params.items()}
+
+
+def check_int(name: str, value, minimum: int) -> int:
+    """Return ``value`` as an int, raising ``ValueError`` unless it is an integer ``>= minimum``.
+
+    Integral floats (``3.0``) and numeric strings are accepted; booleans are not.
+    """
+    if isinstance(value, bool):
+        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}")
+    try:
+        f = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}") from None
+    if not math.isfinite(f) or not f.is_integer() or f < minimum:
+        raise ValueError(f"parameter {name!r} must be an integer >= {minimum}, got {value!r}")
+    return int(f)

@@ -329,16 +329,7 @@ def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
     vals = dict(zip(cf.parameters, cf.param_values(params)))
     neutral = cf.neutral(**vals) if deflate else []
     ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
-
-    def f(z):
-        z = np.asarray(z, dtype=complex)
-        return ev(z, np.zeros(z.shape, dtype=int))[0]
-
-    def df(z):
-        z = np.asarray(z, dtype=complex)
-        v, g = ev(z, np.zeros(z.shape, dtype=int))
-        with np.errstate(invalid="ignore"):
-            return v * g
+    f, df = ev.scalar_pair()
 
     sh = _shifted(cf)
     evals = 0

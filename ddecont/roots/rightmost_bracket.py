@@ -124,16 +124,7 @@ def rightmost_root(cf, *, count=None, tol: float = 1e-9, **params) -> complex:
             hi = x
     R = c_lo.radius
     ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in cf.neutral(**vals)])
-
-    def f(z):
-        z = np.asarray(z, dtype=complex)
-        return ev(z, np.zeros(z.shape, dtype=int))[0]
-
-    def df(z):
-        z = np.asarray(z, dtype=complex)
-        v, g = ev(z, np.zeros(z.shape, dtype=int))
-        with np.errstate(invalid="ignore"):
-            return v * g
+    f, df = ev.scalar_pair()
 
     roots = _isolate(f, df, Rectangle(lo, hi, -R, R), c_lo.count)
     top = max(z.real for z in roots)

@@ -72,6 +72,20 @@ class _Deflated:
     def _p(self, b):
         return {k: (v if v.ndim == 0 else v[b]) for k, v in self.params.items()}
 
+    def scalar_pair(self):
+        """``(g, g')`` as plain callables of ``z`` for a single parameter point (member 0)."""
+        def g(z):
+            z = np.asarray(z, dtype=complex)
+            return self(z, np.zeros(z.shape, dtype=int))[0]
+
+        def dg(z):
+            z = np.asarray(z, dtype=complex)
+            v, logd = self(z, np.zeros(z.shape, dtype=int))
+            with np.errstate(invalid="ignore"):
+                return v * logd
+
+        return g, dg
+
     @staticmethod
     def _take(x, b, shape):
         return np.broadcast_to(x if np.ndim(x) == 0 else x[b], shape)

@@ -12,7 +12,7 @@ import time
 
 import numpy as np
 
-from .._validation import check_finite, check_params
+from .._validation import check_finite, check_params, check_int
 from . import kernel as _k
 from .initial import PERTURBATION, initial_condition, _check_n
 from .observables import classify, growth_rate, linear_phase, order_parameters, peak_frequency
@@ -30,18 +30,6 @@ CHUNK_AGENT_STEPS = 20_000_000
 SATURATION = 1e-2
 
 
-def _check_int(name, value, minimum):
-    if isinstance(value, bool):
-        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}")
-    try:
-        f = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}") from None
-    if not math.isfinite(f) or not f.is_integer() or f < minimum:
-        raise ValueError(f"parameter {name!r} must be an integer >= {minimum}, got {value!r}")
-    return int(f)
-
-
 def choose_steps(tau, dt=None, K=None, *, a=1.0, m=1.0, alpha=1.0):
     """Return ``(K, dt)`` with ``dt = tau/K``.
 
@@ -49,7 +37,7 @@ def choose_steps(tau, dt=None, K=None, *, a=1.0, m=1.0, alpha=1.0):
     ``<= dt``); otherwise ``dt <= DEFAULT_DT_FACTOR * min(sqrt(m/a), m/alpha)`` and ``K >= 4``.
     """
     if K is not None:
-        K = _check_int("K", K, 1)
+        K = check_int("K", K, 1)
         if dt is not None:
             dt = check_finite("dt", dt)
             if not math.isclose(dt, tau / K, rel_tol=1e-9):
@@ -71,7 +59,7 @@ def _snapshot_steps(snapshots, steps, dt):
     if snapshots is None:
         return np.array([0, steps])
     if np.isscalar(snapshots) and not isinstance(snapshots, str):
-        n = _check_int("snapshots", snapshots, 0)
+        n = check_int("snapshots", snapshots, 0)
         if n == 0:
             return np.array([steps])
         if n == 1:
@@ -139,12 +127,12 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
     if D < 0:
         raise ValueError(f"parameter 'noise' must be >= 0, got {D!r}")
     if seed is not None:
-        seed = _check_int("seed", seed, 0)
+        seed = check_int("seed", seed, 0)
     K, dt = choose_steps(p["tau"], dt, K, a=p["a"], m=p["m"], alpha=p["alpha"])
     steps = max(1, int(math.ceil(p["t_end"] / dt - 1e-9)))
     if record_every is None:
         record_every = max(1, int(round(0.1 / dt)), math.ceil(steps / MAX_RECORDS))
-    record_every = _check_int("record_every", record_every, 1)
+    record_every = check_int("record_every", record_every, 1)
     snap_steps = _snapshot_steps(snapshots, steps, dt)
 
     ss_init, ss_track, ss_noise = np.random.SeedSequence(seed).spawn(3)

@@ -58,7 +58,7 @@ import json
 import math
 import os
 
-from .._validation import check_params
+from .._validation import check_params, check_int
 from ..errors import DdecontError, StateDoesNotExist
 from .result import to_jsonable
 from .sweep import _repair_tail, point_key, read_results
@@ -243,26 +243,14 @@ def predicted_transition_finite_n(state, a, N, *, m=1.0, alpha=1.0, beta=1.0):
 
 
 # ---------------------------------------------------------------------------- checks
-def _int(name, value, minimum):
-    if isinstance(value, bool):
-        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}")
-    try:
-        f = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"parameter {name!r} must be an integer, got {value!r}") from None
-    if not math.isfinite(f) or not f.is_integer() or f < minimum:
-        raise ValueError(f"parameter {name!r} must be an integer >= {minimum}, got {value!r}")
-    return int(f)
-
-
 def _check(state, method, a, N, t_end, tol, seed, m, alpha, beta, tau_lo, tau_hi, growth_t_end):
     if state not in STATES:
         raise ValueError(f"parameter 'state' must be one of {', '.join(STATES)}, got {state!r}")
     if method not in METHODS:
         raise ValueError(f"parameter 'method' must be one of {', '.join(METHODS)}, got {method!r}")
     p = check_params(a=a, t_end=t_end, tol=tol, m=m, alpha=alpha, beta=beta)
-    p["N"] = _int("N", N, 2)
-    p["seed"] = _int("seed", seed, 0)
+    p["N"] = check_int("N", N, 2)
+    p["seed"] = check_int("seed", seed, 0)
     for name, v in (("tau_lo", tau_lo), ("tau_hi", tau_hi)):
         p[name] = None if v is None else check_params(**{name: v})[name]
     if (p["tau_lo"] is None) != (p["tau_hi"] is None):
