@@ -97,6 +97,9 @@ def test_points_with_a_model_file_finds_the_hayes_bogdanov_takens_point(capsys):
     out = json.loads(capsys.readouterr().out)
     bt = [p for p in out["points"] if p["type"] == "bogdanov-takens"]
     assert bt
+    # decimal strings carry all D = 30 significant digits, as for the swarm's points
+    for key in ("a", "b"):
+        assert len(bt[0][key].lstrip("-").replace(".", "").lstrip("0")) == 30, bt[0][key]
     with mpmath.workdps(40):
         assert abs(mpmath.mpf(bt[0]["a"]) - 1) < mpmath.mpf("1e-25")
         assert abs(mpmath.mpf(bt[0]["b"]) + 1) < mpmath.mpf("1e-25")

@@ -116,6 +116,6 @@ def refine_points(model, curve, digits: int = 30) -> list:
             rec = {"type": sp_["type"], "converged": res.converged, "digits": int(digits),
                    "residual": mpmath.nstr(res.residual, 5)}
             for n, v in zip(names, res.x):
-                rec[n] = mpmath.nstr(abs(v) if n.startswith("omega") else v, int(digits))
+                rec[n] = mpmath.nstr(abs(v) if n.startswith("omega") else v, int(digits), strip_zeros=False)
             out.append(rec)
     return out
