@@ -12,32 +12,23 @@ the co-rotating frame (a 4 x 4 real matrix, built by finite differences here, in
 paper's Eq. 13) has eigenvalues lam; the spread grows at Re(lam), |r_j| oscillates at |Im(lam)|.
 """
 
-import cmath
 import math
+import os
+import sys
 
 import numpy as np
-from scipy.optimize import brentq
 
 from ddecont.simulate import simulate
 
+sys.path.insert(0, os.path.dirname(__file__))
+from _swarm_references import ring_f, rotating_single_particle_roots  # noqa: E402
+from _swarm_references import ring_root as _ring_root  # noqa: E402
+
 
 def ring_root(a, tau, guess):
-    w = math.sqrt(a)
-
-    def f(l):
-        E = cmath.exp(-tau * (l + 1j * w))
-        return ((l * l + 2 * l - a / 2 * E) * (l * l - a / 2 * E)
-                + (2 * w * (l + 1) - a / (2j) * E) * (2 * w * l - a / (2j) * E))
-
-    lam = complex(guess)
-    for _ in range(100):
-        h = 1e-7
-        d = f(lam) / ((f(lam + h) - f(lam - h)) / (2 * h))
-        lam -= d
-        if abs(d) < 1e-13:
-            break
-    assert abs(f(lam)) < 1e-10
-    assert abs(lam + 1j * w) > 1e-3          # not the neutral translation root
+    lam = _ring_root(a, tau, guess)
+    assert abs(ring_f(lam, a, tau)) < 1e-10
+    assert abs(lam + 1j * math.sqrt(a)) > 1e-3   # not the neutral translation root
     return lam
 
 
@@ -75,22 +66,7 @@ def test_stable_ring_decays_at_the_leading_root():
     assert res.final_state == "ring"
 
 
-def rotating_roots(a, tau):
-    W = brentq(lambda w: w**2 - a * (1 - math.cos(w * tau)), 1e-6, 2 * math.pi / tau - 1e-9)
-    R = math.sqrt(1 - a * math.sin(W * tau) / W) / W
-
-    def F(s):                                 # co-rotating frame, z = e^{i W t} w
-        w = s[0] + 1j * s[1]
-        wp = s[2] + 1j * s[3]
-        zp = wp + 1j * W * w
-        wpp = ((1 - abs(zp) ** 2) * zp - a * w + a * R * np.exp(-1j * W * tau)) \
-            - 2j * W * wp + W**2 * w
-        return np.array([s[2], s[3], wpp.real, wpp.imag])
-
-    s0 = np.array([R, 0, 0, 0.0])
-    assert np.abs(F(s0)).max() < 1e-12
-    J = np.column_stack([(F(s0 + e) - F(s0 - e)) / 2e-6 for e in 1e-6 * np.eye(4)])
-    return np.linalg.eigvals(J)
+rotating_roots = rotating_single_particle_roots
 
 
 def test_perturbed_rotating_state_matches_orthogonal_modes():

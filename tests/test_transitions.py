@@ -20,25 +20,21 @@ and 3e-4 (rotating, where two pairs beat in the fit window).  The classify proto
 the unstable side by at most ln(A_saturated / A_0) / (t_end * slope) with A_saturated / A_0 < 1e6.
 """
 
-import cmath
 import json
 import math
+import os
+import sys
 
-import numpy as np
 import pytest
 from scipy.optimize import brentq, fsolve
 
 from ddecont.cli import main
 from ddecont.simulate.transitions import find_transition, RETURNS_TO
 
+sys.path.insert(0, os.path.dirname(__file__))
+from _swarm_references import ring_f, ring_root, rotating_single_particle_roots  # noqa: E402
+
 A_RING = 3.243
-
-
-def ring_f(lam, a, tau):
-    w = math.sqrt(a)
-    E = cmath.exp(-tau * (lam + 1j * w))
-    return ((lam * lam + 2 * lam - a / 2 * E) * (lam * lam - a / 2 * E)
-            + (2 * w * (lam + 1) - a / (2j) * E) * (2 * w * lam - a / (2j) * E))
 
 
 def ring_hopf(a):
@@ -50,32 +46,8 @@ def ring_hopf(a):
     return om, tau
 
 
-def ring_root(a, tau, guess):
-    lam = complex(guess)
-    for _ in range(60):
-        h = 1e-7
-        d = ring_f(lam, a, tau) / ((ring_f(lam + h, a, tau) - ring_f(lam - h, a, tau)) / (2 * h))
-        lam -= d
-        if abs(d) < 1e-14:
-            break
-    return lam
-
-
 def rotating_leading(a, tau):
-    W = brentq(lambda w: w**2 - a * (1 - math.cos(w * tau)), 1e-6, 2 * math.pi / tau - 1e-9)
-    R = math.sqrt(1 - a * math.sin(W * tau) / W) / W
-
-    def F(s):
-        w = s[0] + 1j * s[1]
-        wp = s[2] + 1j * s[3]
-        zp = wp + 1j * W * w
-        wpp = ((1 - abs(zp) ** 2) * zp - a * w + a * R * np.exp(-1j * W * tau)) \
-            - 2j * W * wp + W**2 * w
-        return np.array([s[2], s[3], wpp.real, wpp.imag])
-
-    s0 = np.array([R, 0, 0, 0.0])
-    J = np.column_stack([(F(s0 + e) - F(s0 - e)) / 2e-6 for e in 1e-6 * np.eye(4)])
-    return max(np.linalg.eigvals(J).real)
+    return max(rotating_single_particle_roots(a, tau).real)
 
 
 def test_reference_ring_hopf_is_the_papers_value():
