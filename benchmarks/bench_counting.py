@@ -80,15 +80,7 @@ def main():
         p = dict(a=A.flat[i], tau=T.flat[i], **fixed)
         R = 1.05 * cf.modulus_bound(**p)
         ev = _Deflated(cf, p, [(np.asarray(ln), k) for ln, k in cf.neutral(**p)])
-
-        def f(z):
-            z = np.asarray(z, dtype=complex)
-            return ev(z, np.zeros(z.shape, dtype=int))[0]
-
-        def df(z):
-            z = np.asarray(z, dtype=complex)
-            v, gg = ev(z, np.zeros(z.shape, dtype=int))
-            return v * gg
+        f, df = ev.scalar_pair()
         t0 = time.perf_counter()
         try:
             ours = count_zeros(f, RightRectangle(R, R), df).count

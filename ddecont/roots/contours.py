@@ -142,25 +142,23 @@ class Contour:
         idx = np.clip(np.floor(t).astype(int), 0, self.npieces - 1)
         return idx, t - idx
 
-    def point(self, t):
-        """Point ``z(t)`` for ``t in [0, npieces]`` (vectorised)."""
+    def _per_piece(self, t, method: str):
+        """Evaluate ``piece.<method>`` of the piece each ``t`` falls on (vectorised)."""
         idx, s = self._split(t)
         out = np.empty(np.shape(t), dtype=complex)
         for k, piece in enumerate(self.pieces):
             sel = idx == k
             if np.any(sel):
-                out[sel] = piece.point(s[sel])
+                out[sel] = getattr(piece, method)(s[sel])
         return out
+
+    def point(self, t):
+        """Point ``z(t)`` for ``t in [0, npieces]`` (vectorised)."""
+        return self._per_piece(t, "point")
 
     def tangent(self, t):
         """``dz/dt`` (vectorised)."""
-        idx, s = self._split(t)
-        out = np.empty(np.shape(t), dtype=complex)
-        for k, piece in enumerate(self.pieces):
-            sel = idx == k
-            if np.any(sel):
-                out[sel] = piece.tangent(s[sel])
-        return out
+        return self._per_piece(t, "tangent")
 
     def sample(self, n_per_piece: int = 64):
         """Uniform samples ``(t, z)``, ``n_per_piece`` per piece (closed loop, no repeat)."""
