@@ -19,7 +19,8 @@ A state is decided by the *families* of its characteristic equation
 ``rotating`` (``Omega``, ``R`` from Eqs. 8-9, branch ``Omega tau in (2 pi n, 2 pi (n+1))``)
     * ``nonhomogeneous`` -- the quartic of Eq. (11); each of its four roots is
       counted once (not times the ``N - 1`` modes sharing it).  Roots from the
-      companion matrix, the count cross-checked against the Routh array.
+      companion matrix, the count cross-checked against the Routh array
+      (:func:`ddecont.roots.polynomial.count_polynomial_unstable`).
     * ``homogeneous`` -- centre-of-mass modes, keeps ``exp(-lam tau)``; neutral
       roots ``0, +-i Omega`` divided out; argument-principle count.
 
@@ -42,7 +43,7 @@ import numpy as np
 from ..._validation import check_params, check_positive
 from ...errors import RootCountError, StateDoesNotExist
 from ...roots import count_unstable, count_unstable_grid
-from ...roots.unstable import AXIS_TOL
+from ...roots.polynomial import AXIS_TOL, count_polynomial_unstable, polynomial_unstable_counts
 from ...roots.rightmost_bracket import rightmost_root
 from .characteristic import FAMILIES, characteristic_function, symbolic_family
 from .states import rotating_state
@@ -118,80 +119,6 @@ def _coefficient_arrays(state, family, params: dict) -> np.ndarray:
                     axis=-1)
 
 
-def _routh_sign_changes(c: np.ndarray) -> np.ndarray:
-    """Sign changes in the first column of the Routh array (float; NaN where a pivot is 0).
-
-    For a real polynomial with no zero pivot this is the number of roots with
-    ``Re lam > 0`` (Routh's theorem).
-    """
-    n, d1 = c.shape
-    width = (d1 + 1) // 2
-    r0 = np.zeros((n, width + 1))
-    r1 = np.zeros((n, width + 1))
-    r0[:, :len(c[0, 0::2])] = c[:, 0::2]
-    r1[:, :len(c[0, 1::2])] = c[:, 1::2]
-    first = [r0[:, 0], r1[:, 0]]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for _ in range(d1 - 2):
-            piv = r1[:, :1]
-            r2 = np.zeros_like(r0)
-            r2[:, :-1] = (piv * r0[:, 1:] - r0[:, :1] * r1[:, 1:]) / piv
-            r0, r1 = r1, r2
-            first.append(r1[:, 0])
-    col = np.stack(first, axis=1)
-    changes = np.sum(np.signbit(col[:, 1:]) != np.signbit(col[:, :-1]), axis=1).astype(float)
-    bad = np.any(~np.isfinite(col) | (col == 0), axis=1)
-    return np.where(bad, np.nan, changes)
-
-
-def polynomial_unstable_counts(coeffs, *, axis_tol: float = AXIS_TOL):
-    """Roots with ``Re lam > 0`` of real polynomials, vectorised over rows of ``coeffs``.
-
-    Roots are eigenvalues of the companion matrices (``numpy.linalg.eigvals``
-    on the stack); a root with ``|Re lam| <= axis_tol * (1 + max |root|)``
-    counts as on the imaginary axis (not counted).  Where no root is on the
-    axis the count must equal the sign changes of the Routh array; a point
-    where the two disagree is not certified.
-
-    Parameters
-    ----------
-    coeffs : array_like, shape (n, d + 1)
-        Real coefficients, highest degree first, leading one non-zero.
-
-    Returns
-    -------
-    count : int ndarray (n,)
-    roots : complex ndarray (n, d)
-    on_axis : bool ndarray (n, d)
-    certified : bool ndarray (n,)
-    """
-    c = np.atleast_2d(np.asarray(coeffs, dtype=float))
-    n, d1 = c.shape
-    d = d1 - 1
-    if d < 1 or not np.all(np.isfinite(c)) or np.any(c[:, 0] == 0):
-        raise ValueError("coeffs must be finite with a non-zero leading coefficient")
-    comp = np.zeros((n, d, d))
-    comp[:, 0, :] = -c[:, 1:] / c[:, :1]
-    comp[:, np.arange(1, d), np.arange(d - 1)] = 1.0
-    roots = np.linalg.eigvals(comp)
-    scale = 1.0 + np.max(np.abs(roots), axis=1, keepdims=True)
-    on_axis = np.abs(roots.real) <= axis_tol * scale
-    count = np.sum(roots.real > axis_tol * scale, axis=1)
-    routh = _routh_sign_changes(c)
-    certified = np.any(on_axis, axis=1) | (routh == count)
-    return count, roots, on_axis, certified
-
-
-def _pick_rightmost(roots):
-    """Rightmost root; among a conjugate pair the one with ``Im >= 0``."""
-    roots = np.asarray(roots, dtype=complex)
-    if roots.size == 0:
-        return None
-    re = roots.real.max()
-    tie = roots[np.abs(roots.real - re) <= 1e-12 * (1 + abs(re))]
-    return complex(tie[np.argmax(tie.imag)])
-
-
 # ------------------------------------------------------------------ families at a point
 @lru_cache(maxsize=None)
 def _other_harmonics_proof() -> str:
@@ -243,22 +170,19 @@ def _numeric_family(state, family, params) -> FamilyStability:
 
 def _polynomial_family(state, family, params, proof=None) -> FamilyStability:
     cf = characteristic_function(state, family)
-    c = _coefficient_arrays(state, family, params)[None, :]
-    count, roots, on_axis, certified = polynomial_unstable_counts(c)
+    c = _coefficient_arrays(state, family, params)
+    try:
+        res = count_polynomial_unstable(c)
+    except RootCountError as exc:
+        raise RootCountError(f"{state} {family} at {params}: {exc}") from None
+    status, method = res.status, res.method
     if proof is not None:
-        if count[0] or on_axis.any():
-            raise RootCountError(f"ring other harmonics: numeric roots {roots[0]} contradict "
+        if res.count or res.on_axis:
+            raise RootCountError(f"ring other harmonics: numeric roots {res.roots} contradict "
                                  "the symbolic stability proof")
         status, method = "proved", proof
-    else:
-        if not certified[0]:
-            raise RootCountError(f"{state} {family}: eigenvalue count {count[0]} disagrees with "
-                                 f"the Routh array at {params}")
-        status = "on-axis" if on_axis.any() else "ok"
-        method = "companion-matrix eigenvalues, cross-checked by the Routh array"
-    return FamilyStability(family, FAMILIES[(state, family)], _EQUATION[family], int(count[0]),
-                           [complex(z) for z in roots[0][on_axis[0]]], _pick_rightmost(roots[0]),
-                           status, method, cf.neutral_root_labels)
+    return FamilyStability(family, FAMILIES[(state, family)], _EQUATION[family], res.count,
+                           res.on_axis, res.rightmost, status, method, cf.neutral_root_labels)
 
 
 def stability(state, *, a, tau, m=1.0, alpha=1.0, beta=1.0, branch=0) -> StabilityResult:
@@ -331,7 +255,8 @@ def stability_map(state, a_values, tau_values, *, m=1.0, alpha=1.0, beta=1.0, br
 
     Vectorised: :func:`~ddecont.roots.count_unstable_grid` for the ring's
     first harmonic and the rotating homogeneous family; the rotating quartic
-    (Eq. 11) by :func:`polynomial_unstable_counts` on all points at once.
+    (Eq. 11) by :func:`~ddecont.roots.polynomial.polynomial_unstable_counts` on all points
+    at once.
     Counts equal those of :func:`stability` point by point.
 
     Parameters
@@ -358,68 +283,81 @@ def stability_map(state, a_values, tau_values, *, m=1.0, alpha=1.0, beta=1.0, br
     k = _check_branch(branch, state)
     if on_failure not in ("raise", "mark"):
         raise ValueError(f"parameter 'on_failure' must be 'raise' or 'mark', got {on_failure!r}")
-    axes = {}
-    for name, vals in (("a", a_values), ("tau", tau_values)):
-        arr = np.asarray(vals, dtype=float)
-        if arr.ndim != 1 or arr.size == 0:
-            raise ValueError(f"parameter '{name}_values' must be a non-empty 1-D array")
-        if not np.all(np.isfinite(arr) & (arr > 0)):
-            raise ValueError(f"parameter '{name}_values' must hold finite positive numbers")
-        axes[name] = arr
+    axes = {name: _map_axis(name, vals) for name, vals in (("a", a_values), ("tau", tau_values))}
     A, T = np.meshgrid(axes["a"], axes["tau"], indexing="ij")
     shape, a_f, t_f = A.shape, A.ravel(), T.ravel()
-    npts = a_f.size
-    status = np.full(npts, "absent", dtype=object)
-    fam_counts = {}
-    Omega = np.full(npts, np.nan)
-    bar = tqdm(total=npts, disable=not progress, file=sys.stderr, unit="pt",
+    bar = tqdm(total=a_f.size, disable=not progress, file=sys.stderr, unit="pt",
                desc=f"{state} stability map")
     try:
         if state == "ring":
-            cnt, axis = _count_numeric(characteristic_function("ring", "first-harmonic"),
-                                       {"a": a_f, "tau": t_f}, p, bar, on_failure)
-            fam_counts["first-harmonic"] = cnt
-            fam_counts["other-harmonics"] = np.zeros(npts, dtype=int)  # proved stable
-            _other_harmonics_proof()
-            ok = cnt >= 0
-            total = cnt
+            fam_counts, exists, ok, total, axis = _ring_map(a_f, t_f, p, bar, on_failure)
+            Omega = None
         else:
-            for i in range(npts):
-                try:
-                    Omega[i] = rotating_state(a=a_f[i], tau=t_f[i], **p, branch=k).Omega
-                except StateDoesNotExist:
-                    pass
-            ex = np.flatnonzero(np.isfinite(Omega))
-            bar.update(npts - ex.size)
-            q = {"a": a_f[ex], "tau": t_f[ex], "Omega": Omega[ex], **p}
-            qc, _, qaxis, cert = polynomial_unstable_counts(
-                _coefficient_arrays("rotating", "nonhomogeneous", q).reshape(ex.size, -1)) \
-                if ex.size else (np.zeros(0, int), None, np.zeros((0, 4), bool), np.zeros(0, bool))
-            if on_failure == "raise" and not np.all(cert):
-                j = ex[np.flatnonzero(~cert)[0]]
-                raise RootCountError(f"rotating quartic count not certified at a={a_f[j]}, "
-                                     f"tau={t_f[j]}: eigenvalues and Routh array disagree")
-            hc, haxis = _count_numeric(characteristic_function("rotating", "homogeneous"),
-                                       {"a": q["a"], "tau": q["tau"], "Omega": q["Omega"]},
-                                       p, bar, on_failure)
-            fam_counts["nonhomogeneous"] = np.full(npts, -1, dtype=int)
-            fam_counts["homogeneous"] = np.full(npts, -1, dtype=int)
-            fam_counts["nonhomogeneous"][ex] = np.where(cert, qc, -1)
-            fam_counts["homogeneous"][ex] = hc
-            axis = np.zeros(npts, dtype=bool)
-            axis[ex] = qaxis.any(axis=1) | haxis
-            ok = np.zeros(npts, dtype=bool)
-            ok[ex] = cert & (hc >= 0)
-            total = np.full(npts, -1, dtype=int)
-            total[ex] = np.where(ok[ex], fam_counts["nonhomogeneous"][ex] + hc, -1)
-            status[ex] = "failed"
+            fam_counts, exists, ok, total, axis, Omega = _rotating_map(a_f, t_f, p, k, bar,
+                                                                       on_failure)
+            Omega = Omega.reshape(shape)
     finally:
         bar.close()
+    status = np.full(a_f.size, "absent", dtype=object)
+    status[exists] = "failed"
     status[ok] = np.where(total[ok] > 0, "unstable", np.where(axis[ok], "marginal", "stable"))
-    if state == "ring":
-        status[~ok] = "failed"
     total = np.where(ok, total, -1)
     return StabilityMap(state, axes["a"], axes["tau"], total.reshape(shape),
                         status.reshape(shape), {n: c.reshape(shape) for n, c in fam_counts.items()},
-                        p, k, Omega.reshape(shape) if state == "rotating" else None)
+                        p, k, Omega)
 
+
+def _map_axis(name, vals) -> np.ndarray:
+    arr = np.asarray(vals, dtype=float)
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(f"parameter '{name}_values' must be a non-empty 1-D array")
+    if not np.all(np.isfinite(arr) & (arr > 0)):
+        raise ValueError(f"parameter '{name}_values' must hold finite positive numbers")
+    return arr
+
+
+def _ring_map(a_f, t_f, p, bar, on_failure):
+    """Ring counts on the flattened grid: ``(family counts, exists, ok, total, on_axis)``."""
+    cnt, axis = _count_numeric(characteristic_function("ring", "first-harmonic"),
+                               {"a": a_f, "tau": t_f}, p, bar, on_failure)
+    _other_harmonics_proof()
+    fam_counts = {"first-harmonic": cnt,
+                  "other-harmonics": np.zeros(a_f.size, dtype=int)}  # proved stable
+    return fam_counts, np.ones(a_f.size, dtype=bool), cnt >= 0, cnt, axis
+
+
+def _rotating_map(a_f, t_f, p, k, bar, on_failure):
+    """Rotating counts on the flattened grid: ``(family counts, exists, ok, total, on_axis, Omega)``."""
+    npts = a_f.size
+    Omega = np.full(npts, np.nan)
+    for i in range(npts):
+        try:
+            Omega[i] = rotating_state(a=a_f[i], tau=t_f[i], **p, branch=k).Omega
+        except StateDoesNotExist:
+            pass
+    ex = np.flatnonzero(np.isfinite(Omega))
+    bar.update(npts - ex.size)
+    q = {"a": a_f[ex], "tau": t_f[ex], "Omega": Omega[ex], **p}
+    qc, _, qaxis, cert = polynomial_unstable_counts(
+        _coefficient_arrays("rotating", "nonhomogeneous", q).reshape(ex.size, -1)) \
+        if ex.size else (np.zeros(0, int), None, np.zeros((0, 4), bool), np.zeros(0, bool))
+    if on_failure == "raise" and not np.all(cert):
+        j = ex[np.flatnonzero(~cert)[0]]
+        raise RootCountError(f"rotating quartic count not certified at a={a_f[j]}, "
+                             f"tau={t_f[j]}: eigenvalues and Routh array disagree")
+    hc, haxis = _count_numeric(characteristic_function("rotating", "homogeneous"),
+                               {"a": q["a"], "tau": q["tau"], "Omega": q["Omega"]},
+                               p, bar, on_failure)
+    fam_counts = {"nonhomogeneous": np.full(npts, -1, dtype=int),
+                  "homogeneous": np.full(npts, -1, dtype=int)}
+    fam_counts["nonhomogeneous"][ex] = np.where(cert, qc, -1)
+    fam_counts["homogeneous"][ex] = hc
+    exists = np.zeros(npts, dtype=bool)
+    exists[ex] = True
+    axis = np.zeros(npts, dtype=bool)
+    axis[ex] = qaxis.any(axis=1) | haxis
+    ok = np.zeros(npts, dtype=bool)
+    ok[ex] = cert & (hc >= 0)
+    total = np.full(npts, -1, dtype=int)
+    total[ex] = np.where(ok[ex], fam_counts["nonhomogeneous"][ex] + hc, -1)
+    return fam_counts, exists, ok, total, axis, Omega
