@@ -82,51 +82,48 @@ def _ring_pq_source(n: int) -> str:
 
 @lru_cache(maxsize=None)
 def _ring_pq_exprs():
-    """``(P/Q arguments, W arguments, P, Q, W coefficients)`` in sympy (see :func:`ring_pq`)."""
-    expr = symbolic_family("ring", "first-harmonic")["expr"]
-    lam, a, tau, m, alpha = (sp.Symbol(n) for n in ("lam", "a", "tau", "m", "alpha"))
-    E1, E2 = sp.symbols("E1 E2")
-    # the delayed terms carry exp(-lam tau) exp(-i sqrt(a/m) tau): mark the two factors
-    e = sp.expand(expr).replace(lambda x: isinstance(x, sp.exp) and x.has(tau) and x.has(lam),
-                                lambda x: E1)
-    e = e.replace(lambda x: isinstance(x, sp.exp) and x.has(tau), lambda x: E2)
-    Pq = sp.Poly(sp.expand(e), E1, E2)
-    if set(Pq.monoms()) - {(0, 0), (1, 1)}:
-        raise RuntimeError("ring first-harmonic function is not of the form P + Q E")
-    P, Q = Pq.coeff_monomial(1), Pq.coeff_monomial(E1 * E2)
-    wv = sp.Symbol("w", real=True)
+    """``(P/Q arguments, W arguments, P, Q, W coefficients)`` in sympy (see :func:`ring_pq`).
+
+    ``P, Q`` and the shift ``sqrt(a/m)`` from the engine's split of the generated
+    function (:func:`ddecont.roots.one_delay.split_symbolic`), ``W`` from
+    :func:`ddecont.roots.crossing.crossing_polynomial` with positive parameters.
+    """
+    from ...roots.crossing import crossing_polynomial
+    from ...roots.one_delay import split_symbolic
+
+    cf = ring_first_harmonic()
+    split = split_symbolic(cf, "tau")
+    lam = cf.lam
+    a, m, alpha = (next((x for x in cf.expr.free_symbols if x.name == n), sp.Symbol(n))
+                   for n in ("a", "m", "alpha"))
     ap, mp_, alp = sp.symbols("a m alpha", positive=True)
-    sub = {lam: sp.I * wv, a: ap, m: mp_, alpha: alp}
-    Pw, Qw = sp.expand(P.subs(sub)), sp.expand(Q.subs(sub))
-    mod = sp.expand(Pw * sp.conjugate(Pw) - Qw * sp.conjugate(Qw))
-    coeffs = sp.Poly(sp.simplify(mod), wv).all_coeffs()
+    pos = {a: ap, m: mp_, alpha: alp}
+    if set(split.names) - {"a", "m", "alpha", "beta"} or \
+            sp.simplify((split.sigma - sp.sqrt(a / m)).subs(pos)) != 0:  # pragma: no cover
+        raise RuntimeError("ring first-harmonic function is not P + Q exp(-(lam + i sqrt(a/m)) tau)")
+    P, Q = (sp.expand(sp.Poly(c, lam).as_expr()) for c in (split.p, split.q))
+    coeffs = [sp.expand(sp.simplify(c)) for c in
+              crossing_polynomial([c.subs(pos) for c in split.p], [c.subs(pos) for c in split.q])]
     return (lam, a, m, alpha), (ap, mp_, alp), P, Q, coeffs
 
 
 def ring_hopf_points_at(a, tau_max, m=1.0, alpha=1.0) -> list:
-    """All Hopf points ``(omega, tau)`` with ``0 < tau <= tau_max`` on the line ``a``, tau ascending."""
+    """All Hopf points ``(omega, tau)`` with ``0 < tau <= tau_max`` on the line ``a``, tau ascending.
+
+    The real roots of ``W`` (:func:`ddecont.roots.crossing.crossing_frequencies`)
+    but the neutral ``omega = -sqrt(a/m)``, each on its delays ``tau_k``
+    (:func:`ddecont.roots.crossing.crossing_delays`, shift ``sqrt(a/m)``).
+    """
+    from ...roots.crossing import SHIFT_TOL, crossing_delays, crossing_frequencies
+
     Pf, Qf, Wf = ring_pq()
     s = math.sqrt(a / m)
-    coeffs = np.array([complex(c) for c in Wf(a, m, alpha)])
-    roots = np.roots(coeffs.real)
     out = []
-    for r in roots:
-        if abs(r.imag) > 1e-7 * max(1.0, abs(r)):
-            continue
-        w = float(r.real)
-        if abs(w + s) < 1e-7 * max(1.0, s):
+    for w in crossing_frequencies([complex(c).real for c in Wf(a, m, alpha)]):
+        if abs(w + s) < SHIFT_TOL * max(1.0, s):
             continue  # the neutral root -i sqrt(a/m)
-        z = -complex(Pf(1j * w, a, m, alpha)) / complex(Qf(1j * w, a, m, alpha))
-        phi = math.atan2(z.imag, z.real)
-        nu = w + s
-        # exp(-i nu tau) = z  =>  nu tau = -phi + 2 pi k
-        base = -phi / nu
-        step = 2 * math.pi / abs(nu)
-        t = base % step
-        while t <= tau_max:
-            if t > 1e-9:
-                out.append((w, t))
-            t += step
+        pv, qv = complex(Pf(1j * w, a, m, alpha)), complex(Qf(1j * w, a, m, alpha))
+        out += [(w, t) for _, t in crossing_delays(w, pv, qv, tau_max, sigma=s)]
     return sorted(out, key=lambda p: p[1])
 
 

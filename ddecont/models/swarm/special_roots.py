@@ -1,7 +1,7 @@
 """Roots on the imaginary axis and unstable counts near a special point (used by :mod:`.special_points`).
 
-Rotating state (quartic, Eq. 11): all four roots by ``mpmath.polyroots`` of the
-coefficients ``c4 .. c0`` (from :mod:`.conditions`) at ``dps`` digits with
+Rotating state (quartic, Eq. 11): all four roots by ``mpmath.polyroots``
+(:func:`ddecont.roots.polynomial.polyroots_mp`) of the coefficients ``c4 .. c0`` (from :mod:`.conditions`) at ``dps`` digits with
 ``dps`` extra bits of precision; roots closer than ``10**(-dps/4)`` are one
 cluster (a ``k``-fold root splits by about ``10**(-dps/k)`` when the point is
 known to ``dps`` digits), the cluster's mean is its value (the mean of a split
@@ -11,8 +11,8 @@ function.  A root is on the axis when ``|Re lam| < 10**(-dps/4)``.
 
 Ring state (first harmonic ``f = P(lam) + Q(lam) exp(-lam tau) ...``): every
 root ``i w`` on the axis solves ``|P(i w)|^2 = |Q(i w)|^2``, a real polynomial
-in ``w``; its real roots (``mpmath.polyroots``) are the complete list of
-candidates, kept where ``|f(i w)|`` vanishes to the working accuracy.  The
+in ``w`` (:func:`ddecont.roots.crossing.crossing_polynomial`); its real roots
+(``mpmath.polyroots``) are the complete list of candidates, kept where ``|f(i w)|`` vanishes to the working accuracy.  The
 neutral root ``-i sqrt(a/m)`` is reported with ``neutral: true`` (it is
 divided out of every count).
 
@@ -26,6 +26,9 @@ from __future__ import annotations
 import mpmath
 
 from ...errors import DdecontError
+from ...roots.crossing import crossing_polynomial, real_roots_mp
+from ...roots.one_delay import split_one_delay
+from ...roots.polynomial import cluster_roots, polyroots_mp
 from ...verify import root_multiplicity
 from .characteristic import ring_first_harmonic, rotating_nonhomogeneous
 from .special_systems import rotating_eval
@@ -41,24 +44,12 @@ def mp_str(x, digits):
 
 
 def quartic_roots_mp(x, params, dps):
-    """The four roots of Eq. (11) at ``x = (a, tau, Omega)`` (``params = (m, alpha)``), ``dps`` digits."""
-    coeffs = rotating_eval(("c4", "c3", "c2", "c1", "c0"), x, params)
-    # Durand-Kerner converges only linearly on a double root (as at a zero-Hopf point): the
-    # steps needed grow with the precision (400 were too few at dps = 400).
-    return mpmath.polyroots(coeffs, maxsteps=max(400, 20 * int(dps)), extraprec=4 * dps)
+    """The four roots of Eq. (11) at ``x = (a, tau, Omega)`` (``params = (m, alpha)``), ``dps`` digits.
 
-
-def cluster_roots(roots, tol):
-    """Group roots closer than ``tol``: list of ``(mean, size)``."""
-    groups = []
-    for r in roots:
-        for g in groups:
-            if abs(g[0] - r) < tol:
-                g.append(r)
-                break
-        else:
-            groups.append([r])
-    return [(sum(g) / len(g), len(g)) for g in groups]
+    :func:`ddecont.roots.polynomial.polyroots_mp` (its step limit grows with
+    ``dps``: Durand-Kerner is linear on the double root of a zero-Hopf point).
+    """
+    return polyroots_mp(rotating_eval(("c4", "c3", "c2", "c1", "c0"), x, params), dps)
 
 
 def _entry(z, k, taylor, digits, family, neutral=False):
@@ -92,41 +83,16 @@ def rotating_axis_roots(x, params, dps, digits):
 
 
 def _ring_poly_coeffs(cf, a, tau, p):
-    """Coefficients (highest first, real) of ``|P(i w)|^2 - |Q(i w)|^2`` in ``w`` at ``dps``."""
-    import sympy as sp
+    """Coefficients (highest first, real) of ``|P(i w)|^2 - |Q(i w)|^2`` in ``w``, mpmath.
 
-    lam = cf.lam
-    terms = cf.delay_terms
-    delayed = [k for k in terms if k != 0]
-    if len(delayed) != 1:  # pragma: no cover - structure of Eq. 6
-        raise DdecontError("ring first harmonic is not of the form P + Q exp(-lam tau)")
-    subs = {sp.Symbol("a"): a, sp.Symbol("tau"): tau, sp.Symbol("m"): p[0],
-            sp.Symbol("alpha"): p[1], sp.Symbol("beta"): p[2]}
-
-    def wpoly(expr):  # coefficients of expr(i w) in w, lowest first (mpmath complex)
-        P = sp.Poly(expr, lam)
-        n = P.degree()
-        out = [mpmath.mpc(0)] * (n + 1)
-        for (j,), c in zip(P.monoms(), P.coeffs()):
-            val = sp.lambdify(list(subs), c, modules="mpmath")(*subs.values())
-            out[j] = mpmath.mpc(val) * (1j) ** j
-        return out
-
-    def modsq(cs):  # coefficients of |sum c_j w^j|^2 for real w
-        n = len(cs)
-        out = [mpmath.mpc(0)] * (2 * n - 1)
-        for i in range(n):
-            for j in range(n):
-                out[i + j] += cs[i] * mpmath.conj(cs[j])
-        return out
-
-    Pm, Qm = modsq(wpoly(terms[0])), modsq(wpoly(terms[delayed[0]]))
-    n = max(len(Pm), len(Qm))
-    M = [(Pm[j] if j < len(Pm) else 0) - (Qm[j] if j < len(Qm) else 0) for j in range(n)]
-    M = [mpmath.re(c) for c in M]
-    while M and M[-1] == 0:
-        M.pop()
-    return M[::-1]
+    ``P, Q`` split off the generated function by the engine
+    (:func:`ddecont.roots.one_delay.split_one_delay`, 10 digits above the working
+    precision),
+    ``W`` by :func:`ddecont.roots.crossing.crossing_polynomial`.
+    """
+    P, Q, _ = split_one_delay(cf, {"a": a, "m": p[0], "alpha": p[1], "beta": p[2]}, "tau",
+                              dps=mpmath.mp.dps)
+    return crossing_polynomial(P, Q)
 
 
 def ring_axis_roots(a, tau, p, dps, digits):
@@ -138,11 +104,9 @@ def ring_axis_roots(a, tau, p, dps, digits):
     kw = {"a": a, "tau": tau, "m": p[0], "alpha": p[1], "beta": p[2]}
     tol = mpmath.mpf(10) ** (-dps / 4)
     coeffs = _ring_poly_coeffs(cf, a, tau, p)
-    ws = mpmath.polyroots(coeffs, maxsteps=400, extraprec=4 * dps)
     s = mpmath.sqrt(a / p[0])
-    scale = max(abs(c) for c in coeffs)
     axis, ok = [], True
-    for w, k in cluster_roots([mpmath.re(w) for w in ws if abs(mpmath.im(w)) < tol], tol):
+    for w, k in real_roots_mp(coeffs, dps, tol):
         lam = mpmath.mpc(0, w)
         fval = abs(cf.mp(lam, **kw))
         fscale = max(1, abs(w)) ** 4 * max(1, a) ** 2
@@ -152,7 +116,6 @@ def ring_axis_roots(a, tau, p, dps, digits):
         ok &= mult.multiplicity >= 1
         axis.append(_entry(lam, mult.multiplicity, mult, digits, "ring/first-harmonic",
                            neutral=abs(w + s) < tol * max(1, s)))
-    del scale
     axis.sort(key=lambda e: float(e["im"]))
     return axis, ok
 
