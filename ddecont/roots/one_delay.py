@@ -126,8 +126,11 @@ def split_symbolic(cf, delay: str | None = None) -> OneDelaySplit:
 def _split(cf, delay):
     import sympy as sp
 
-    d, tau = _delay_symbol(cf, delay)
     terms = cf.delay_terms
+    for c in terms.values():  # exp_decomposition leaves an exponential in a denominator here
+        if any(isinstance(x, sp.exp) and x.has(cf.lam) for x in sp.preorder_traversal(c)):
+            _refuse(cf, f"a term {c} is not a polynomial in {cf.lam} times exp(-{cf.lam} d)")
+    d, tau = _delay_symbol(cf, delay)
     P = terms.get(sp.Integer(0), sp.Integer(0))
     if P.has(tau):
         _refuse(cf, f"the undelayed part depends on the delay {tau}")

@@ -12,15 +12,27 @@ counts as lying *on* the imaginary axis: it is reported and counted neither as
 stable nor as unstable (the default ``axis_tol`` is
 :data:`ddecont.roots.unstable.AXIS_TOL`, as for the argument-principle counts).
 
-Certification: where no root is on the axis, the number of roots with
-``Re lam > 0`` must equal the number of sign changes in the first column of the
-Routh array (Routh's theorem) -- of ``p`` itself when its coefficients are real,
-and of the real polynomial ``p(lam) conj(p)(lam)`` (``conj(p)`` has the
-conjugate coefficients and the conjugate roots, so it has the same count) when
-they are complex, whose count is twice that of ``p``.  A zero or non-finite
-pivot, or a count the two methods disagree on, is *not certified*:
-:func:`polynomial_unstable_counts` flags it and :func:`count_polynomial_unstable`
-raises :class:`~ddecont.errors.RootCountError`.
+Certification, two conditions:
+
+* no root is *too near* the axis: at ``omega = Im z_j`` of every root not on the
+  axis, ``|p(i omega)| > MARGIN_TOL * sum_i |c_i| |omega|^(d-i)``
+  (:func:`axis_margin`).  Below that, a perturbation of the coefficients at
+  their rounding level can put a root on the axis, so the sign of its real part
+  is not determined by the data (typically a multiple root, which rounding
+  splits by ``eps**(1/k)``);
+* where no root is on the axis, the number of roots with ``Re lam > 0`` equals
+  the number of sign changes in the first column of the Routh array (Routh's
+  theorem) -- of ``p`` itself when its coefficients are real, of the real
+  polynomial ``p(lam) conj(p)(lam)`` when they are complex (``conj(p)`` has the
+  conjugate coefficients and roots, hence the same count: the product's count
+  is twice ``p``'s).  A vanishing row is continued by the auxiliary
+  polynomial's derivative (roots symmetric about the origin); a zero pivot in a
+  non-zero row makes the count be retried on ``p(lam) (lam + s)`` (one more,
+  stable, root) for two ``s > 0``.
+
+A count that fails either is *not certified*: :func:`polynomial_unstable_counts`
+flags it and :func:`count_polynomial_unstable` raises
+:class:`~ddecont.errors.RootCountError`.
 
 High precision: :func:`polyroots_mp` (``mpmath.polyroots``) and
 :func:`cluster_roots` (group a split multiple root).
@@ -35,9 +47,12 @@ import numpy as np
 from ..errors import RootCountError
 from .unstable import AXIS_TOL
 
+#: A count is certified only where :func:`axis_margin` exceeds this (a few hundred ``eps``).
+MARGIN_TOL = 256 * np.finfo(float).eps
+
 __all__ = ["PolynomialCount", "polynomial_unstable_counts", "count_polynomial_unstable",
-           "routh_sign_changes", "companion_roots", "pick_rightmost", "polyroots_mp",
-           "cluster_roots", "AXIS_TOL"]
+           "routh_sign_changes", "companion_roots", "axis_margin", "pick_rightmost",
+           "polyroots_mp", "cluster_roots", "AXIS_TOL", "MARGIN_TOL"]
 
 
 def _coefficient_stack(coeffs) -> np.ndarray:
@@ -64,12 +79,31 @@ def companion_roots(coeffs) -> np.ndarray:
     return np.linalg.eigvals(comp).astype(complex)
 
 
+def _auxiliary_row(above, row, n):
+    """``row``, or where it is exactly zero, the derivative of the auxiliary polynomial ``above``.
+
+    ``above`` holds the coefficients of ``A(s) = a_0 s^n + a_1 s^(n-2) + ...``; a
+    zero row means ``p`` has roots symmetric about the origin (the roots of
+    ``A``), and Routh's rule continues the array with ``A'(s)``.
+    """
+    zero = np.all(row == 0, axis=1) & np.any(above != 0, axis=1)
+    if not zero.any():
+        return row
+    row = row.copy()
+    j = np.arange(row.shape[1])
+    row[zero] = above[zero] * np.clip(n - 2 * j, 0, None)
+    return row
+
+
 def routh_sign_changes(coeffs) -> np.ndarray:
     """Sign changes in the first column of the Routh array of real polynomials (float array).
 
-    ``NaN`` where a pivot is zero or not finite (the array is then degenerate and
-    says nothing).  Otherwise, by Routh's theorem, the number of roots with
-    ``Re lam > 0``.
+    A row that vanishes entirely (roots symmetric about the origin, such as
+    ``lam^2 - 1``) is replaced by the derivative of the auxiliary polynomial of
+    the row above, as Routh's rule has it.  ``NaN`` where a pivot is still zero
+    or not finite (a zero first entry in a non-zero row: the array is then
+    degenerate and says nothing).  Otherwise, by Routh's theorem, the number of
+    roots with ``Re lam > 0``.
     """
     c = np.atleast_2d(np.asarray(coeffs, dtype=float))
     n, d1 = c.shape
@@ -78,13 +112,14 @@ def routh_sign_changes(coeffs) -> np.ndarray:
     r1 = np.zeros((n, width + 1))
     r0[:, :len(c[0, 0::2])] = c[:, 0::2]
     r1[:, :len(c[0, 1::2])] = c[:, 1::2]
+    r1 = _auxiliary_row(r0, r1, d1 - 1)
     first = [r0[:, 0], r1[:, 0]]
     with np.errstate(divide="ignore", invalid="ignore"):
-        for _ in range(d1 - 2):
+        for i in range(d1 - 2):
             piv = r1[:, :1]
             r2 = np.zeros_like(r0)
             r2[:, :-1] = (piv * r0[:, 1:] - r0[:, :1] * r1[:, 1:]) / piv
-            r0, r1 = r1, r2
+            r0, r1 = r1, _auxiliary_row(r1, r2, d1 - 2 - i)
             first.append(r1[:, 0])
     col = np.stack(first, axis=1)
     changes = np.sum(np.signbit(col[:, 1:]) != np.signbit(col[:, :-1]), axis=1).astype(float)
@@ -93,11 +128,55 @@ def routh_sign_changes(coeffs) -> np.ndarray:
 
 
 def _routh_count(c: np.ndarray) -> np.ndarray:
-    """Routh's count of roots with ``Re lam > 0`` of each row (real or complex coefficients)."""
-    if not np.iscomplexobj(c):
-        return routh_sign_changes(c)
-    prod = np.stack([np.convolve(row, row.conj()) for row in c])  # p * conj(p): real
-    return routh_sign_changes(prod.real) / 2
+    """Routh's count of roots with ``Re lam > 0`` of each row (real or complex coefficients).
+
+    Complex rows: half the count of the real ``p conj(p)``.  Where the array is
+    degenerate (a zero pivot in a non-zero row) the count is retried on
+    ``p(lam) (lam + s)``, ``s > 0`` (one more root, in ``Re lam < 0``), for two
+    values of ``s`` on the roots' scale; ``NaN`` if all stay degenerate.
+    """
+    if np.iscomplexobj(c):
+        c = np.stack([np.convolve(row, row.conj()) for row in c]).real  # p * conj(p): real
+        half = 2.0
+    else:
+        half = 1.0
+    out = routh_sign_changes(c)
+    bad = np.flatnonzero(np.isnan(out))
+    if bad.size:
+        d = c.shape[1] - 1
+        scale = np.abs(c[bad, -1] / c[bad, 0]) ** (1.0 / d)  # geometric mean of |roots|
+        scale = np.where(np.isfinite(scale) & (scale > 0), scale, 1.0)
+        for factor in (0.7548776662466927, 1.324717957244746):  # arbitrary, irrational-ish
+            todo = np.isnan(out[bad])
+            if not todo.any():
+                break
+            rows = bad[todo]
+            s = (factor * scale[todo])[:, None]
+            shifted = np.zeros((rows.size, d + 2))
+            shifted[:, :-1] += c[rows]
+            shifted[:, 1:] += s * c[rows]
+            out[rows] = routh_sign_changes(shifted)
+    return out / half
+
+
+def axis_margin(coeffs, roots, on_axis) -> np.ndarray:
+    """Relative distance of each polynomial from one with a root on the imaginary axis.
+
+    ``min_j |p(i Im z_j)| / sum_i |c_i| |Im z_j|^(d-i)`` over the roots ``z_j``
+    not on the axis (``inf`` when there are none): below about ``eps`` a
+    perturbation of the coefficients at their rounding level can move a root
+    across the axis, so the count is not certified (a root too near the axis,
+    such as a multiple root split by rounding).
+    """
+    c = np.atleast_2d(coeffs)
+    w = 1j * roots.imag
+    pv = np.broadcast_to(c[:, :1], w.shape).astype(complex)
+    sv = np.broadcast_to(np.abs(c[:, :1]), w.shape).astype(float)
+    for i in range(1, c.shape[1]):
+        pv = pv * w + c[:, i:i + 1]
+        sv = sv * np.abs(w) + np.abs(c[:, i:i + 1])
+    ratio = np.where(on_axis, np.inf, np.abs(pv) / sv)
+    return ratio.min(axis=1) if ratio.shape[1] else np.full(c.shape[0], np.inf)
 
 
 def polynomial_unstable_counts(coeffs, *, axis_tol: float = AXIS_TOL):
@@ -119,15 +198,17 @@ def polynomial_unstable_counts(coeffs, *, axis_tol: float = AXIS_TOL):
     on_axis : bool ndarray (n, d)
         Which roots satisfy (1).
     certified : bool ndarray (n,)
-        ``True`` where some root is on the axis, or the count equals the Routh
-        array's (see the module docstring).
+        ``True`` where no root is too near the axis (:func:`axis_margin` above
+        :data:`MARGIN_TOL`) and either some root is on the axis or the count
+        equals the Routh array's (see the module docstring).
     """
     c = _coefficient_stack(coeffs)
     roots = companion_roots(c)
     scale = 1.0 + np.max(np.abs(roots), axis=1, keepdims=True)
     on_axis = np.abs(roots.real) <= axis_tol * scale
     count = np.sum(roots.real > axis_tol * scale, axis=1)
-    certified = np.any(on_axis, axis=1) | (_routh_count(c) == count)
+    margin = axis_margin(c, roots, on_axis)
+    certified = (margin > MARGIN_TOL) & (np.any(on_axis, axis=1) | (_routh_count(c) == count))
     return count, roots, on_axis, certified
 
 
@@ -203,9 +284,14 @@ def count_polynomial_unstable(coeffs, *, axis_tol: float = AXIS_TOL,
         raise RootCountError(f"polynomial root(s) {axis} on the imaginary axis (|Re| <= "
                              f"{axis_tol:g} x scale): the count is not certified")
     if not certified[0]:
+        margin = axis_margin(c[None, :], roots, on_axis)[0]
+        if margin <= MARGIN_TOL:
+            raise RootCountError(f"polynomial count not certified: a root is too near the "
+                                 f"imaginary axis (relative margin {margin:.3g} <= "
+                                 f"{MARGIN_TOL:.3g}; roots {roots[0]})")
         raise RootCountError(f"polynomial count not certified: {int(count[0])} companion "
                              f"eigenvalue(s) right of the axis, Routh array gives "
-                             f"{_routh_count(_coefficient_stack(c))[0]:g} (nan: zero pivot)")
+                             f"{_routh_count(_coefficient_stack(c))[0]:g} (nan: degenerate)")
     return PolynomialCount(int(count[0]), roots[0], axis, pick_rightmost(roots[0]),
                            "on-axis" if axis else "ok")
 
