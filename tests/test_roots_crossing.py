@@ -7,7 +7,9 @@ References, none of them the code under test:
   evaluated in mpmath at 30 digits; a dense sign scan of that ``W``;
 * the root ``lam(tau)`` followed by ``mpmath.findroot`` at ``tau +- h`` (central
   difference of the crossing speed);
-* the paper's Eq. (6) (ring first harmonic) typed in from the paper.
+* the paper's Eq. (6) (ring first harmonic) typed in from the paper;
+* argument-principle counts (:func:`ddecont.roots.count_unstable`) between the
+  crossings, for the stability switches.
 """
 
 import math
@@ -21,7 +23,7 @@ from hypothesis import strategies as st
 
 from ddecont.characteristic import CharacteristicFunction
 from ddecont.roots.crossing import (characteristic_hopf_points, crossing_frequencies,
-                                    crossing_polynomial, hopf_crossings)
+                                    crossing_polynomial, hopf_crossings, stability_switches)
 
 LAM, A, B, TAU, S = sp.symbols("lam a b tau s")
 
@@ -221,3 +223,34 @@ def test_ring_first_harmonic_points_solve_eq6(a):
     # the swarm's generated-code path gives the same points
     swarm = ring_hopf_points_at(float(a), 6.0)
     assert np.allclose(swarm, [(float(h.omega), float(h.tau)) for h in got], rtol=1e-12, atol=0)
+
+
+# --------------------------------------------------------------- stability switches
+def test_stability_switches_against_the_argument_principle():
+    from ddecont.roots import count_unstable
+
+    # the complex case, constants typed in exactly, tau the only parameter
+    P = LAM**2 + (sp.Rational(1, 5) + sp.Rational(3, 10) * sp.I) * LAM + 4 - sp.I / 2
+    Q = (3 - sp.Rational(2, 5) * sp.I) * LAM + 2 + sp.Rational(3, 5) * sp.I
+    cf = CharacteristicFunction(P + Q * sp.exp(-LAM * TAU - sp.Rational(7, 20) * sp.I * TAU),
+                                ["tau"])
+    segs = stability_switches([complex(*map(float, c)) for c in P_C],
+                              [complex(*map(float, c)) for c in Q_C], 5.0, sigma=0.35)
+    steps = {b[2] - a[2] for a, b in zip(segs, segs[1:])}
+    assert segs[0][2] == 0 and steps == {1, -1}  # stable at tau = 0; both directions occur
+    for lo, hi, n in segs:
+        assert count_unstable(cf, tau=0.5 * (lo + hi)).count == n
+
+
+def test_stability_switches_hayes_and_refusals():
+    from ddecont.errors import RootCountError
+
+    a, b = -0.5, -2.0  # stable at tau = 0 (a + b < 0); pairs enter at every tau_k
+    segs = stability_switches([1.0, -a], [-b], 12.0)
+    taus = [t for _, t in hayes_closed_form(a, b, 12.0)]
+    assert np.allclose([hi for _, hi, _ in segs[:-1]], taus, rtol=1e-12, atol=0)
+    assert [n for _, _, n in segs] == [2 * k for k in range(len(taus) + 1)]
+    with pytest.raises(ValueError, match="retarded"):
+        stability_switches([1.0, 1.0], [0.5, 1.0], 5.0)
+    with pytest.raises(RootCountError):  # P + Q = lam^2 + 1: roots +-i at tau = 0
+        stability_switches([1.0, 0.0, 0.5], [0.5], 5.0)

@@ -52,8 +52,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["HopfCrossing", "crossing_polynomial", "crossing_frequencies", "crossing_delays",
-           "crossing_direction", "hopf_crossings", "characteristic_hopf_points"]
+__all__ = ["HopfCrossing", "crossing_polynomial", "crossing_frequencies", "real_roots_mp",
+           "crossing_delays", "crossing_direction", "hopf_crossings", "stability_switches",
+           "characteristic_hopf_points", "IMAG_TOL", "SHIFT_TOL"]
 
 #: A root of ``W`` with ``|imag| <= IMAG_TOL * max(1, |root|)`` is real (float path).
 IMAG_TOL = 1e-7
@@ -137,10 +138,10 @@ def _modsq(A, n, kind):
     bound on their rounding errors' scale (``sum |A_j| |A_l|``; 0 for sympy)."""
     out, size = [0] * n, [0.0] * n
     for j, x in enumerate(A):
-        for l, y in enumerate(A):
-            out[j + l] = out[j + l] + x * _conj(y, kind)
+        for k, y in enumerate(A):
+            out[j + k] = out[j + k] + x * _conj(y, kind)
             if kind != "sympy":
-                size[j + l] += abs(x) * abs(y)
+                size[j + k] += abs(x) * abs(y)
     return out, size
 
 
@@ -322,44 +323,58 @@ def _context(dps):
     return mpmath.workdps(int(dps) + 10)
 
 
-def characteristic_hopf_points(cf, params=None, /, *, tau_max, delay: str | None = None,
-                               dps: int | None = None, **kw) -> list:
-    """Hopf points ``(omega, tau_k)`` of a characteristic function with exactly one delay.
+def stability_switches(p, q, tau_max, *, sigma=0.0, dps: int | None = None) -> list:
+    """Unstable-root count of (1) on the delay intervals of ``(0, tau_max]``.
 
-    ``cf`` must have the form (1) in its delay parameter: ``f = P(lam) + Q(lam)
-    exp(-lam tau) exp(g tau)`` with ``P, Q`` polynomials in ``lam`` free of
-    ``tau`` and ``g`` free of ``lam`` and ``tau``, purely imaginary at the
-    parameter values (``sigma = i g``).  Declared neutral roots of ``cf`` on the
-    axis that do not depend on ``tau`` are left out like every ``tau``-independent
-    root (see the module docstring).
-
-    Parameters
-    ----------
-    cf : CharacteristicFunction
-    params : mapping, optional
-        Values of every parameter but the delay (keywords also accepted); a
-        value given for the delay is ignored.
-    tau_max : float
-        Largest delay searched.
-    delay : str, optional
-        The delay parameter; by default the one parameter the delay is.
-    dps : int, optional
-        mpmath digits (default: floating point).
+    For a retarded equation (``deg Q < deg P``) the roots at ``tau -> 0+`` are
+    those of the polynomial ``P + Q`` (certified count,
+    :func:`~ddecont.roots.polynomial.count_polynomial_unstable`) plus roots coming
+    from ``Re lam = -inf``; the count changes only at the crossings, by
+    ``direction`` -- times 2 for real coefficients and ``sigma = 0`` (a
+    conjugate pair) -- (Cooke and van den Driessche's stability switches).
 
     Returns
     -------
-    list of HopfCrossing
+    list of (tau_lo, tau_hi, count)
+        Consecutive intervals covering ``(0, tau_max]``; ``count`` holds on the
+        open interval ``(tau_lo, tau_hi)``, a crossing sits at each inner end.
 
     Raises
     ------
+    RootCountError
+        When ``P + Q`` has a root on the axis or its count is not certified, or
+        a crossing's direction is not decided (a tangency).
     ValueError
-        When ``cf`` is not of the form (1) (several delays, a delay that is not
-        one parameter, ``P`` or ``Q`` depending on the delay otherwise than by
-        ``exp(g tau)``, a non-polynomial term, a real part in ``g``).
+        When ``deg Q >= deg P`` (a neutral equation: roots near the axis come
+        from infinity as ``tau`` leaves 0).
     """
-    from ..characteristic import merge_params
-    from .one_delay import split_one_delay
+    from ..errors import RootCountError
+    from .polynomial import count_polynomial_unstable
 
-    values = dict(merge_params(params, kw))
-    p, q, sigma = split_one_delay(cf, values, delay, dps)
-    return hopf_crossings(p, q, tau_max, sigma=sigma, dps=dps)
+    pc, qc = [complex(v) for v in p], [complex(v) for v in q]
+    while pc and pc[0] == 0:
+        pc.pop(0)
+    while qc and qc[0] == 0:
+        qc.pop(0)
+    if len(qc) >= len(pc):
+        raise ValueError("stability_switches needs deg Q < deg P (a retarded equation)")
+    pq = list(pc)
+    for j, v in enumerate(qc):
+        pq[len(pc) - len(qc) + j] += v
+    base = count_polynomial_unstable(np.array(pq), allow_on_axis=False).count
+    pair = 2 if float(sigma) == 0 and all(v.imag == 0 for v in pc + qc) else 1
+    out, lo, count = [], 0.0, base
+    for h in hopf_crossings(p, q, tau_max, sigma=sigma, dps=dps):
+        if h.direction == 0:
+            raise RootCountError(f"crossing at omega={float(h.omega):.6g}, "
+                                 f"tau={float(h.tau):.6g} has an undecided direction")
+        t = float(h.tau)
+        if t > lo:
+            out.append((lo, t, count))
+            lo = t
+        count += pair * h.direction
+    out.append((lo, float(tau_max), count))
+    return out
+
+
+from .one_delay import characteristic_hopf_points  # noqa: E402  (the model-free entry point)

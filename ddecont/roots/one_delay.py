@@ -1,6 +1,7 @@
 """Split a one-delay characteristic function into ``P + Q exp(-(lam + i sigma) tau)``.
 
-Used by :func:`ddecont.roots.crossing.characteristic_hopf_points`.  The symbolic
+Used by :func:`characteristic_hopf_points` (the model-free Hopf points on the
+delay axis, also importable from :mod:`ddecont.roots.crossing`).  The symbolic
 expression of a :class:`~ddecont.characteristic.CharacteristicFunction` is
 decomposed by :func:`~ddecont.characteristic.exp_decomposition` into
 ``sum_d c_d(lam) exp(-lam d)``; it has the form of Eq. (1) of
@@ -21,7 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["OneDelaySplit", "split_symbolic", "split_one_delay"]
+__all__ = ["OneDelaySplit", "split_symbolic", "split_one_delay", "characteristic_hopf_points"]
 
 
 def _refuse(cf, why):
@@ -194,3 +195,45 @@ def _mp_functions(cf, delay):
         return [sp.lambdify(s.symbols, e, modules="mpmath") for e in s.p + s.q + [s.sigma]]
 
     return derived_function(cf, f"one-delay-split-mp/{delay}", build)
+
+
+def characteristic_hopf_points(cf, params=None, /, *, tau_max, delay: str | None = None,
+                               dps: int | None = None, **kw) -> list:
+    """Hopf points ``(omega, tau_k)`` of a characteristic function with exactly one delay.
+
+    ``cf`` must have the form (1) of :mod:`ddecont.roots.crossing` in its delay
+    parameter (see the module docstring): ``f = P(lam) + Q(lam) exp(-lam tau)
+    exp(g tau)``, ``sigma = i g`` real.  Roots that do not depend on ``tau``
+    (such as a symmetry's neutral root) are left out, as in
+    :func:`~ddecont.roots.crossing.hopf_crossings`.
+
+    Parameters
+    ----------
+    cf : CharacteristicFunction
+    params : mapping, optional
+        Values of every parameter but the delay (keywords also accepted); a
+        value given for the delay is ignored.
+    tau_max : float
+        Largest delay searched.
+    delay : str, optional
+        The delay parameter; by default the one parameter the delay is.
+    dps : int, optional
+        mpmath digits (default: floating point).
+
+    Returns
+    -------
+    list of HopfCrossing
+
+    Raises
+    ------
+    ValueError
+        When ``cf`` is not of the form (1) (several delays, a delay that is not
+        one parameter, ``P`` or ``Q`` depending on the delay otherwise than by
+        ``exp(g tau)``, a non-polynomial term, a real part in ``g``).
+    """
+    from ..characteristic import merge_params
+    from .crossing import hopf_crossings
+
+    values = dict(merge_params(params, kw))
+    p, q, sigma = split_one_delay(cf, values, delay, dps)
+    return hopf_crossings(p, q, tau_max, sigma=sigma, dps=dps)

@@ -1,18 +1,21 @@
 """Roots on the imaginary axis and unstable counts near a special point (used by :mod:`.special_points`).
 
 Rotating state (quartic, Eq. 11): all four roots by ``mpmath.polyroots``
-(:func:`ddecont.roots.polynomial.polyroots_mp`) of the coefficients ``c4 .. c0`` (from :mod:`.conditions`) at ``dps`` digits with
-``dps`` extra bits of precision; roots closer than ``10**(-dps/4)`` are one
-cluster (a ``k``-fold root splits by about ``10**(-dps/k)`` when the point is
-known to ``dps`` digits), the cluster's mean is its value (the mean of a split
-root is as accurate as the point), and its size is confirmed by
-:func:`ddecont.verify.root_multiplicity` on the generated characteristic
-function.  A root is on the axis when ``|Re lam| < 10**(-dps/4)``.
+(:func:`ddecont.roots.polynomial.polyroots_mp`) of the coefficients ``c4 .. c0``
+(from :mod:`.conditions`) at ``dps`` digits with ``4 dps`` extra bits of
+precision; roots closer than ``10**(-dps/4)`` are one cluster
+(:func:`ddecont.roots.polynomial.cluster_roots`; a ``k``-fold root splits by
+about ``10**(-dps/k)`` when the point is known to ``dps`` digits), the
+cluster's mean is its value (the mean of a split root is as accurate as the
+point), and its size is confirmed by :func:`ddecont.verify.root_multiplicity`
+on the generated characteristic function.  A root is on the axis when
+``|Re lam| < 10**(-dps/4)``.
 
 Ring state (first harmonic ``f = P(lam) + Q(lam) exp(-lam tau) ...``): every
 root ``i w`` on the axis solves ``|P(i w)|^2 = |Q(i w)|^2``, a real polynomial
 in ``w`` (:func:`ddecont.roots.crossing.crossing_polynomial`); its real roots
-(``mpmath.polyroots``) are the complete list of candidates, kept where ``|f(i w)|`` vanishes to the working accuracy.  The
+(:func:`ddecont.roots.crossing.real_roots_mp`) are the complete list of
+candidates, kept where ``|f(i w)|`` vanishes to the working accuracy.  The
 neutral root ``-i sqrt(a/m)`` is reported with ``neutral: true`` (it is
 divided out of every count).
 
