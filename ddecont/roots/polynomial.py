@@ -288,7 +288,8 @@ def count_polynomial_unstable(coeffs, *, axis_tol: float = AXIS_TOL,
         if margin <= MARGIN_TOL:
             raise RootCountError(f"polynomial count not certified: a root is too near the "
                                  f"imaginary axis (relative margin {margin:.3g} <= "
-                                 f"{MARGIN_TOL:.3g}; roots {roots[0]})")
+                                 f"{MARGIN_TOL:.3g}; roots "
+                                 f"{', '.join(f'{complex(z):.6g}' for z in roots[0])})")
         raise RootCountError(f"polynomial count not certified: {int(count[0])} companion "
                              f"eigenvalue(s) right of the axis, Routh array gives "
                              f"{_routh_count(_coefficient_stack(c))[0]:g} (nan: degenerate)")
