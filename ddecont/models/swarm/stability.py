@@ -178,8 +178,9 @@ def _polynomial_family(state, family, params, proof=None) -> FamilyStability:
     status, method = res.status, res.method
     if proof is not None:
         if res.count or res.on_axis:
-            raise RootCountError(f"ring other harmonics: numeric roots {[complex(z) for z in res.roots]} contradict "
-                                 "the symbolic stability proof")
+            raise RootCountError(f"ring other harmonics: numeric roots "
+                                 f"{[complex(z) for z in res.roots]} contradict the symbolic "
+                                 "stability proof")
         status, method = "proved", proof
     return FamilyStability(family, FAMILIES[(state, family)], _EQUATION[family], res.count,
                            res.on_axis, res.rightmost, status, method, cf.neutral_root_labels)
