@@ -36,7 +36,7 @@ if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached pat
     import sympy as sp
 
 __all__ = ["CharacteristicFunction", "NeutralRoot", "LAM", "exp_decomposition", "merge_params",
-           "derived_function"]
+           "derived_function", "shifted_function", "SHIFT_PARAMETER"]
 
 
 @lru_cache(maxsize=None)
@@ -162,6 +162,22 @@ def derived_function(cf, key: str, build: Callable[[], object]):
     if key not in memo:
         memo[key] = build()
     return memo[key]
+
+
+#: Name of the shift parameter ``x`` of :func:`shifted_function`.
+SHIFT_PARAMETER = "_re_shift"
+
+
+def shifted_function(cf) -> "CharacteristicFunction":
+    """``g(mu; p, x) = f(mu + x; p)``, ``x`` the parameter :data:`SHIFT_PARAMETER`.
+
+    Built once per ``cf`` (:func:`derived_function`) by :meth:`CharacteristicFunction.shifted`:
+    the neutral roots become ``lam_n - x``.  Counts of ``g`` are counts of ``f`` right of
+    ``Re lam = x``; the modulus bound of ``g`` at ``x = -sigma`` bounds the roots of ``f``
+    with ``Re lam >= -sigma`` about ``-sigma``.
+    """
+    return derived_function(cf, "shifted:" + SHIFT_PARAMETER,
+                            lambda: cf.shifted(SHIFT_PARAMETER))
 
 
 def _lambdify(args, expr, module):

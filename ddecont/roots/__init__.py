@@ -7,7 +7,8 @@ Model-free: everything takes vectorised callables ``f(lam)`` (and ``f'``) or a
 from .contours import Arc, Circle, Contour, Rectangle, RightHalfDisc, RightRectangle, Segment
 from .counting import CountResult, count_zeros, winding_numbers
 from .locate import RootResult, find_roots, rightmost
-from .unstable import UnstableCount, UnstableGrid, count_unstable, count_unstable_grid
+from .unstable import UnstableCount, count_unstable
+from .unstable_grid import UnstableGrid, count_unstable_grid
 
 __all__ = ["Arc", "Circle", "Contour", "Rectangle", "RightHalfDisc", "RightRectangle",
            "Segment", "CountResult", "count_zeros", "winding_numbers", "RootResult",

@@ -30,10 +30,14 @@ import numpy as np
 from ..errors import RootCountError
 from .contours import Rectangle
 from .counting import count_zeros
+from .newton import newton
 
 __all__ = ["RootResult", "find_roots", "rightmost"]
 
 _FRACTIONS = (0.5, 0.46, 0.54, 0.42, 0.58, 0.37, 0.63)
+#: Newton polish of a moment estimate: relative step tolerance and iteration limit.
+NEWTON_TOL = 4e-16
+NEWTON_MAXIT = 60
 
 
 class RootResult:
@@ -151,17 +155,16 @@ def _moments(f, df, box, nmom, counter, tol=1e-11):
     return None, c, r
 
 
-def _newton(f, df, z, m, maxit=60):
-    for _ in range(maxit):
-        with np.errstate(all="ignore"):
-            fz, dfz = complex(f(np.array([z]))[0]), complex(df(np.array([z]))[0])
-        if fz == 0 or dfz == 0 or not np.isfinite(fz) or not np.isfinite(dfz):
-            break
-        step = m * fz / dfz
-        z -= step
-        if abs(step) <= 4e-16 * max(1.0, abs(z)):
-            break
-    return z
+def _polish(f, df, z, m):
+    """Newton (:func:`~ddecont.roots.newton.newton`, step ``m f / f'``) from a moment estimate.
+
+    ``None`` when ``f`` or ``f'`` is not finite or ``f'`` vanishes on the way; an iterate
+    whose step stalls above the tolerance (rounding level near a multiple root) is kept:
+    the caller checks it stays in its box, and its residual is reported.
+    """
+    res = newton(lambda w: complex(f(np.array([w]))[0]), lambda w: complex(df(np.array([w]))[0]),
+                 z, multiplicity=m, tol=NEWTON_TOL, maxit=NEWTON_MAXIT)
+    return res.root if res.status in ("converged", "max-iterations") else None
 
 
 def _box_roots(f, df, box, N, counter):
@@ -190,9 +193,9 @@ def _box_roots(f, df, box, N, counter):
     zs = c + r * u
     out = []
     for z, k in zip(zs, mi):
-        zp = _newton(f, df, complex(z), int(k))
+        zp = _polish(f, df, complex(z), int(k))
         counter.evaluations += 2
-        if not box.contains(zp) or abs(zp - z) > 0.1 * r:
+        if zp is None or not box.contains(zp) or abs(zp - z) > 0.1 * r:
             return None
         out.append((zp, int(k)))
     zz = np.array([z for z, _ in out])
@@ -274,27 +277,13 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
                       "ok" if ok else "incomplete", "; ".join(problems))
 
 
-def _shifted(cf):
-    """``cf`` with ``lam -> lam - _sigma_shift`` (once per ``cf``), for bounds on Re lam >= -sigma."""
-    from ..characteristic import CharacteristicFunction, derived_function
-
-    def build():
-        import sympy as sp
-
-        s = sp.Symbol("_sigma_shift")
-        return CharacteristicFunction(cf.expr.subs(cf.lam, cf.lam - s),
-                                      tuple(cf.parameters) + ("_sigma_shift",),
-                                      real_coefficients=cf.real_coefficients)
-
-    return derived_function(cf, "sigma-shift", build)
-
-
 def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
               deflate: bool = True, params: Mapping | None = None, **kw) -> RootResult:
     """The ``n`` rightmost roots of a retarded characteristic function.
 
     Every root with ``Re lam >= -sigma`` obeys ``|lam + sigma| <= rho_sigma``,
-    the modulus bound of ``f(mu - sigma)`` on ``Re mu >= 0``; all of them are
+    the modulus bound of ``f(mu - sigma)`` on ``Re mu >= 0`` (the shifted function
+    :func:`~ddecont.characteristic.shifted_function` at shift ``-sigma``); all of them are
     located in the rectangle ``[-sigma, -sigma + R] x [-R, R]``
     (``R = 1.05 rho_sigma``), doubling ``sigma`` until ``n`` are found.
 
@@ -325,17 +314,17 @@ def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
     if not (np.isfinite(sigma) and sigma > 0 and sigma_max >= sigma):
         raise ValueError(f"need 0 < sigma <= sigma_max, got sigma={sigma!r}, "
                          f"sigma_max={sigma_max!r}")
-    from ..characteristic import merge_params
+    from ..characteristic import SHIFT_PARAMETER, merge_params, shifted_function
 
     vals = dict(zip(cf.parameters, cf.param_values(merge_params(params, kw))))
     neutral = cf.neutral(vals) if deflate else []
     ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
     f, df = ev.scalar_pair()
 
-    sh = _shifted(cf)
+    sh = shifted_function(cf)
     evals = 0
     while True:
-        rho_s = sh.modulus_bound({**vals, "_sigma_shift": sigma})
+        rho_s = sh.modulus_bound({**vals, SHIFT_PARAMETER: -sigma})
         # any R >= rho_s is valid; the floor keeps the rectangle non-degenerate when
         # rho_s ~ 0 (a polynomial -- an ODE -- with its only root at -sigma)
         R = max(1.05 * rho_s, 0.1 * sigma)

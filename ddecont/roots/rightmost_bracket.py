@@ -24,28 +24,22 @@ from typing import Mapping
 
 import numpy as np
 
-from ..characteristic import CharacteristicFunction, derived_function, merge_params
+from ..characteristic import SHIFT_PARAMETER, merge_params, shifted_function
 from ..errors import RootCountError
 from .contours import Rectangle
 from .counting import count_zeros
+from .newton import newton
 from .unstable import _Deflated, count_unstable
 
 __all__ = ["rightmost_root", "shifted_function", "SHIFT_PARAMETER"]
 
-#: Name of the shift parameter ``x`` of :func:`shifted_function`.
-SHIFT_PARAMETER = _SHIFT = "_re_shift"
 #: Deepest bracket tried below the axis (in units of 1, the problem's time scale).
 DEPTH_MAX = 32.0
 _NUDGES = (0.0, 1.37e-3, -2.11e-3, 4.3e-3)
 _FRACTIONS = (0.5, 0.46, 0.54, 0.41, 0.59, 0.37, 0.63)
-
-
-def shifted_function(cf) -> CharacteristicFunction:
-    """``g(mu; p, x) = f(mu + x; p)`` with neutral roots ``lam_n - x``, ``x`` the parameter
-    :data:`SHIFT_PARAMETER` (built once per ``cf``): counts of ``g`` are counts of ``f``
-    right of ``Re lam = x``."""
-    return derived_function(cf, "shifted:" + _SHIFT, lambda: cf.shifted(_SHIFT))
-
+#: Newton from an isolating box: relative step tolerance and iteration limit.
+NEWTON_TOL = 1e-15
+NEWTON_MAXIT = 50
 
 
 def _count(sh, params, x):
@@ -54,7 +48,7 @@ def _count(sh, params, x):
     for nu in _NUDGES:
         xs = x + nu * (1.0 + abs(x)) if nu else x
         try:
-            return xs, count_unstable(sh, params={**params, _SHIFT: xs})
+            return xs, count_unstable(sh, params={**params, SHIFT_PARAMETER: xs})
         except RootCountError as err:
             last = err
     raise RootCountError(f"no certified count of roots with Re lam > {x:.6g}: {last}")
@@ -153,21 +147,19 @@ def _split(f, df, box, n):
     raise RootCountError(f"could not split {box!r} holding {n} root(s)")
 
 
-def _newton(f, df, z, box, maxit=50):
-    for _ in range(maxit):
-        fz, dz = complex(f(np.array([z]))[0]), complex(df(np.array([z]))[0])
-        if fz == 0:
-            return z
-        if dz == 0 or not np.isfinite(dz):
-            return None
-        step = fz / dz
-        z -= step
-        if abs(step) <= 1e-15 * max(1.0, abs(z)):
-            break
-    hw = max(box.x1 - box.x0, box.y1 - box.y0)
-    hw *= 0.1
+def _polish(f, df, box):
+    """Newton (:func:`~ddecont.roots.newton.newton`) from the centre of ``box`` (one simple root).
+
+    ``None`` unless the iterate ends in ``box`` grown by a tenth of its size, and the
+    iteration neither met a non-finite value nor a vanishing derivative.
+    """
+    res = newton(lambda w: complex(f(np.array([w]))[0]), lambda w: complex(df(np.array([w]))[0]),
+                 box.center, tol=NEWTON_TOL, maxit=NEWTON_MAXIT)
+    if res.status not in ("converged", "max-iterations"):
+        return None
+    hw = 0.1 * max(box.x1 - box.x0, box.y1 - box.y0)
     grown = Rectangle(box.x0 - hw, box.x1 + hw, box.y0 - hw, box.y1 + hw)
-    return z if grown.contains(z) else None
+    return res.root if grown.contains(res.root) else None
 
 
 def _isolate(f, df, region, n, max_splits=400):
@@ -179,7 +171,7 @@ def _isolate(f, df, region, n, max_splits=400):
         box, m = stack.pop()
         size = max(box.x1 - box.x0, box.y1 - box.y0)
         if m == 1 and size <= 0.05 * scale:
-            z = _newton(f, df, box.center, box)
+            z = _polish(f, df, box)
             if z is not None:
                 out.append(z)
                 continue

@@ -46,8 +46,9 @@ from typing import Sequence
 import numpy as np
 
 from .._result import JsonResult
+from ..characteristic import SHIFT_PARAMETER, shifted_function
 from ..errors import RootCountError
-from .rightmost_bracket import SHIFT_PARAMETER, shifted_function
+from .newton import newton_ratio
 from .unstable import AXIS_TOL, count_unstable
 
 __all__ = ["chebyshev_generator", "spectral_eigenvalues", "polish_root", "rightmost_roots",
@@ -132,34 +133,31 @@ def polish_root(z, A0, delays, matrices, *, tol: float = NEWTON_TOL, maxit: int 
                 multiplicity: int = 1):
     """Newton on ``det Delta``: ``(root, converged)`` from the start ``z``.
 
-    The step is ``multiplicity / tr(Delta^-1 Delta')`` (Newton for a root of that multiplicity).
+    The step is ``multiplicity / tr(Delta^-1 Delta')`` (Newton for a root of that multiplicity,
+    :func:`~ddecont.roots.newton.newton_ratio`); a singular ``Delta(z)`` makes ``z`` a root to
+    working precision (converged), a non-finite ``Delta`` (a spurious far-left proposal
+    overflowing) or a vanishing trace does not converge.
     """
     A0, delays, mats = _check_system(A0, delays, matrices)
-    n = A0.shape[0]
-    eye = np.eye(n)
-    z = complex(z)
-    with np.errstate(all="ignore"):  # spurious far-left proposals overflow: not converged
-        return _newton(z, A0, delays, mats, eye, n, tol, maxit, multiplicity)
+    eye = np.eye(A0.shape[0])
+    with np.errstate(all="ignore"):
+        res = newton_ratio(lambda w: _det_ratio(w, A0, delays, mats, eye), complex(z),
+                           multiplicity=multiplicity, tol=tol, maxit=maxit)
+    return res.root, res.converged
 
 
-def _newton(z, A0, delays, mats, eye, n, tol, maxit, mult):
-    for _ in range(maxit):
-        e = [np.exp(-z * t) for t in delays]
-        Dl = z * eye - A0 - sum((A * ei for A, ei in zip(mats, e)), np.zeros((n, n)))
-        Dp = eye + sum((t * A * ei for t, A, ei in zip(delays, mats, e)), np.zeros((n, n)))
-        if not (np.all(np.isfinite(Dl)) and np.all(np.isfinite(Dp))):
-            return z, False
-        try:
-            tr = np.trace(np.linalg.solve(Dl, Dp))
-        except np.linalg.LinAlgError:
-            return z, True  # Delta(z) singular: z is a root to working precision
-        if not np.isfinite(tr) or tr == 0:
-            return z, False
-        step = mult / tr
-        z -= step
-        if abs(step) <= tol * max(1.0, abs(z)):
-            return z, True
-    return z, False
+def _det_ratio(z, A0, delays, mats, eye):
+    """``(1, tr(Delta(z)^-1 Delta'(z)))``: ``det Delta / (det Delta)'`` as a quotient."""
+    n = eye.shape[0]
+    e = [np.exp(-z * t) for t in delays]
+    Dl = z * eye - A0 - sum((A * ei for A, ei in zip(mats, e)), np.zeros((n, n)))
+    Dp = eye + sum((t * A * ei for t, A, ei in zip(delays, mats, e)), np.zeros((n, n)))
+    if not (np.all(np.isfinite(Dl)) and np.all(np.isfinite(Dp))):
+        return math.nan, math.nan
+    try:
+        return 1, np.trace(np.linalg.solve(Dl, Dp))
+    except np.linalg.LinAlgError:
+        return 0, 1  # Delta(z) singular: z is a root to working precision
 
 
 @dataclass

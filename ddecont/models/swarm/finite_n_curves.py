@@ -34,6 +34,7 @@ import numpy as np
 
 from ..._validation import check_params
 from ...errors import DdecontError
+from ...roots.newton import newton_ratio, newton_real
 
 __all__ = ["finite_n_transition", "FiniteNTransition", "STATES", "REL_STEP"]
 
@@ -117,26 +118,14 @@ def _mean_field_point(kind, a, m, alpha, beta):
 
 
 def _newton2(F, J, omega, tau):
-    """Newton on the real 2x2 system ``Re F = Im F = 0`` in ``(omega, tau)``; None if no convergence."""
-    x = np.array([omega, tau], dtype=float)
-    for _ in range(_NEWTON_MAX):
-        v = F(*x)
-        dw, dt = J(*x)
-        M = np.array([[dw.real, dt.real], [dw.imag, dt.imag]])
-        try:
-            step = np.linalg.solve(M, [-v.real, -v.imag])
-        except np.linalg.LinAlgError:
-            return None
-        # damp steps that would leave tau > 0 or jump far from the start
-        s = 1.0
-        while x[1] + s * step[1] <= 0 or abs(s * step[1]) > 0.5 * x[1]:
-            s *= 0.5
-            if s < 1e-6:
-                return None
-        x = x + s * step
-        if np.all(np.abs(s * step) <= _NEWTON_TOL * (1 + np.abs(x))):
-            return float(x[0]), float(x[1])
-    return None
+    """Newton on the real 2x2 system ``Re F = Im F = 0`` in ``(omega, tau)``; None if no convergence.
+
+    :func:`~ddecont.roots.newton.newton_real`, damped so that ``tau`` changes by at most half
+    its value a step (it stays positive, and the iterate near the start).
+    """
+    res = newton_real(F, J, [omega, tau], tol=_NEWTON_TOL, maxit=_NEWTON_MAX,
+                      max_relative_step=(np.inf, 0.5))
+    return (float(res.root[0]), float(res.root[1])) if res.converged else None
 
 
 def _dtau(f, lam, tau):
@@ -225,15 +214,14 @@ def _rotating(a, N, m, alpha, beta, mf):
                               "start": f"omega = {w0:.6g} (N >> 1)"})
     if mf.get("locus") == "rotating-saddle-node" or (mf.get("omega") is not None
                                                      and abs(mf["omega"]) <= 1e-12):
-        tau = tau0                # f_N(0; tau) is real: Newton in tau alone
-        for _ in range(_NEWTON_MAX):
-            v = complex(cf(0.0, tau=tau, Omega=Om_of(tau), **fixed)).real
-            step = -v / derivs(0.0, tau)[1].real
-            tau += step
-            if abs(step) <= _NEWTON_TOL * (1 + abs(tau)):
-                crossings.append({"kind": "saddle-node", "tau": tau, "omega": 0.0,
-                                  "start": "lam = 0 (N >> 1 saddle-node)"})
-                break
+        def ratio(z):  # f_N(0; tau) is real: Newton in tau alone (on the real line)
+            t = z.real
+            return complex(cf(0.0, tau=t, Omega=Om_of(t), **fixed)).real, derivs(0.0, t)[1].real
+
+        sn = newton_ratio(ratio, tau0, tol=_NEWTON_TOL, maxit=_NEWTON_MAX)
+        if sn.converged:
+            crossings.append({"kind": "saddle-node", "tau": sn.root.real, "omega": 0.0,
+                              "start": "lam = 0 (N >> 1 saddle-node)"})
     if not crossings:
         raise DdecontError(f"no finite-N crossing of the rotating state found from the N >> 1 "
                            f"point {mf} at a = {a:g}, N = {N}")
