@@ -15,6 +15,10 @@ and generates from it, never by hand:
 * a computable radius ``rho`` such that every root with ``Re lam >= 0`` has
   ``|lam| <= rho`` (:meth:`CharacteristicFunction.modulus_bound`).
 
+Parts, importable from here: ``characteristic_symbols`` (``lam``, :class:`NeutralRoot`,
+:func:`exp_decomposition`), ``characteristic_coefficients`` (modulus bound, polynomial
+coefficients), ``characteristic_derived`` (:func:`derived_function`, :func:`shifted_function`).
+
 Conventions: ``lam`` is the stability exponent of perturbations
 ``~ exp(lam * t)``; a Hopf point has ``lam = i*omega`` with ``omega`` real and
 of either sign (functions with complex coefficients, such as the swarm's
@@ -25,25 +29,21 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 from typing import TYPE_CHECKING, Callable, Mapping, Sequence
 
 import numpy as np
 
 from ._validation import check_finite
+from .characteristic_coefficients import _Coefficients
+from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
+from .characteristic_symbols import NeutralRoot, _lam_symbol, _lambdify, exp_decomposition
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
     import sympy as sp
 
 __all__ = ["CharacteristicFunction", "NeutralRoot", "LAM", "exp_decomposition", "merge_params",
            "derived_function", "shifted_function", "SHIFT_PARAMETER"]
-
-
-@lru_cache(maxsize=None)
-def _lam_symbol():
-    import sympy as sp
-
-    return sp.Symbol("lam")
 
 
 def __getattr__(name):
@@ -57,77 +57,6 @@ def __getattr__(name):
 def _is_mpf(v) -> bool:
     mp = sys.modules.get("mpmath")
     return mp is not None and isinstance(v, mp.mpf)
-
-
-@dataclass(frozen=True)
-class NeutralRoot:
-    """A root forced by a symmetry, valid for all parameter values.
-
-    Attributes
-    ----------
-    value : sympy.Expr
-        The root as an expression in the parameters (e.g. ``-I*sqrt(a/m)``).
-    multiplicity : int
-        How many times it is divided out.
-    reason : str
-        The symmetry responsible (translation, rotation, ...).
-    """
-
-    value: sp.Expr
-    multiplicity: int = 1
-    reason: str = ""
-
-    def to_dict(self) -> dict:
-        return {"value": str(self.value), "multiplicity": self.multiplicity,
-                "reason": self.reason}
-
-
-def exp_decomposition(expr: sp.Expr, lam: sp.Symbol | None = None):
-    """Split ``expr`` into ``sum_k c_k(lam) * exp(-lam * d_k)``.
-
-    Every ``exp`` atom must have an argument affine in ``lam``:
-    ``exp(-d*lam + c) = exp(c) * exp(-d*lam)``.  Products of exponentials
-    combine their delays.  Returns a dict ``{d_k: c_k}`` with ``d_k`` sympy
-    expressions in the parameters (``0`` for the undelayed part) and ``c_k``
-    polynomials in ``lam`` whose coefficients may be complex expressions in
-    the parameters (including the constant factors ``exp(c)``).
-
-    Raises
-    ------
-    ValueError
-        If an exponential is not of that form (the function is then not the
-        characteristic function of a DDE with constant delays).
-    """
-    import sympy as sp
-
-    lam = _lam_symbol() if lam is None else lam
-    expr = sp.expand(expr, power_exp=True, mul=True, multinomial=True)
-    terms = sp.Add.make_args(expr)
-    out: dict = {}
-    for term in terms:
-        delay = sp.Integer(0)
-        coeff = sp.Integer(1)
-        for factor in sp.Mul.make_args(term):
-            base, ex = factor.as_base_exp()
-            if isinstance(factor, sp.exp) or base == sp.E:
-                arg = factor.args[0] if isinstance(factor, sp.exp) else ex
-                arg = sp.expand(arg)
-                d = -arg.coeff(lam, 1)
-                rest = sp.simplify(arg + d * lam)
-                if rest.has(lam):
-                    raise ValueError(f"exponential {factor} is not affine in {lam}")
-                delay += d
-                coeff *= sp.exp(rest)
-            elif isinstance(base, sp.exp) and ex.is_Integer:
-                arg = sp.expand(base.args[0] * ex)
-                d = -arg.coeff(lam, 1)
-                delay += d
-                coeff *= sp.exp(sp.simplify(arg + d * lam))
-            else:
-                coeff *= factor
-        delay = sp.simplify(delay)
-        out[delay] = out.get(delay, 0) + coeff
-    return {d: sp.expand(c) for d, c in out.items()}
 
 
 def merge_params(params, kw) -> dict:
@@ -151,43 +80,8 @@ def merge_params(params, kw) -> dict:
     return out
 
 
-def derived_function(cf, key: str, build: Callable[[], object]):
-    """``build()``, computed once per characteristic function ``cf`` and ``key``.
-
-    The one cache of functions derived from a characteristic function (shifted
-    functions for counts right of a line, and the like): stored on ``cf`` itself,
-    so it lives exactly as long as ``cf`` (no global table keyed by ``id``).
-    """
-    memo = cf.__dict__.setdefault("_derived_memo", {})
-    if key not in memo:
-        memo[key] = build()
-    return memo[key]
-
-
-#: Name of the shift parameter ``x`` of :func:`shifted_function`.
-SHIFT_PARAMETER = "_re_shift"
-
-
-def shifted_function(cf) -> "CharacteristicFunction":
-    """``g(mu; p, x) = f(mu + x; p)``, ``x`` the parameter :data:`SHIFT_PARAMETER`.
-
-    Built once per ``cf`` (:func:`derived_function`) by :meth:`CharacteristicFunction.shifted`:
-    the neutral roots become ``lam_n - x``.  Counts of ``g`` are counts of ``f`` right of
-    ``Re lam = x``; the modulus bound of ``g`` at ``x = -sigma`` bounds the roots of ``f``
-    with ``Re lam >= -sigma`` about ``-sigma``.
-    """
-    return derived_function(cf, "shifted:" + SHIFT_PARAMETER,
-                            lambda: cf.shifted(SHIFT_PARAMETER))
-
-
-def _lambdify(args, expr, module):
-    import sympy as sp
-
-    return sp.lambdify(args, expr, modules=module, cse=True)
-
-
 @dataclass
-class CharacteristicFunction:
+class CharacteristicFunction(_Coefficients):
     """A characteristic function ``f(lam; p)`` with generated numerics.
 
     Parameters
@@ -459,124 +353,6 @@ class CharacteristicFunction:
         for ln, k in self.neutral(params):
             out = out - k / (lam - ln)
         return out
-
-    # ------------------------------------------------------- root-modulus bound
-    @cached_property
-    def bound_expressions(self):
-        """Coefficient expressions behind :meth:`modulus_bound`: ``(lead, delayed, delays)``.
-
-        ``lead``: coefficients of the undelayed polynomial c_0(lam), highest
-        first; ``delayed``: one such list per non-zero delay; ``delays``: the
-        delays, in the same order.
-
-        Raises
-        ------
-        ValueError
-            If the function has no undelayed part or is not retarded.
-        """
-        import sympy as sp
-
-        terms = self.delay_terms
-        if 0 not in terms:
-            raise ValueError(f"{self.name or 'f'} has no undelayed part; not a retarded DDE")
-
-        def coeffs(c):
-            return sp.Poly(c, _lam_symbol()).all_coeffs()
-
-        lead = coeffs(terms[0])
-        delayed = [coeffs(c) for d, c in terms.items() if d != 0]
-        degs = [len(c) - 1 for c in delayed]
-        if degs and max(degs) >= len(lead) - 1:
-            raise ValueError(
-                f"{self.name or 'f'} is not retarded: a delayed term has degree {max(degs)} "
-                f">= {len(lead) - 1}, the degree of the undelayed part")
-        return lead, delayed, [d for d in terms if d != 0]
-
-    @cached_property
-    def _bound_parts(self):
-        """Numeric coefficient callables for :meth:`modulus_bound` (see :attr:`bound_expressions`)."""
-        lead, delayed, delays = self.bound_expressions
-        num = lambda e: _lambdify(self._syms, e, "numpy")  # noqa: E731
-        return [num(c) for c in lead], [[num(c) for c in cs] for cs in delayed], \
-            [num(d) for d in delays]
-
-    @cached_property
-    def polynomial_coefficient_expressions(self) -> list:
-        """Coefficients (highest degree first) of ``f`` as a polynomial in ``lam``.
-
-        Raises
-        ------
-        ValueError
-            If ``f`` is not a polynomial in ``lam`` (a delayed term).
-        """
-        import sympy as sp
-
-        e = sp.expand(self.expr)
-        if e.has(sp.exp):
-            raise ValueError(f"{self.name or 'f'} has delayed terms; not a polynomial")
-        return sp.Poly(e, _lam_symbol()).all_coeffs()
-
-    @cached_property
-    def _poly_coeffs(self) -> list:
-        import sympy as sp  # no CSE: the coefficients are short
-
-        return [sp.lambdify(self._syms, c, "numpy") for c in self.polynomial_coefficient_expressions]
-
-    def polynomial_coefficient_functions(self) -> list:
-        """Numpy callables ``c_j(*params)`` of ``f = sum_j c_j lam^(n-j)`` (highest first).
-
-        Raises
-        ------
-        ValueError
-            If ``f`` is not a polynomial in ``lam``.
-        """
-        return list(self._poly_coeffs)
-
-    def modulus_bound(self, params=None, /, **kw) -> float:
-        """Radius ``rho``: every root with ``Re lam >= 0`` has ``|lam| <= rho``.
-
-        Writing ``f = c_0(lam) + sum_k c_k(lam) exp(-lam d_k)`` with
-        ``deg c_k < deg c_0 = n`` (retarded) and ``d_k >= 0``, on
-        ``Re lam >= 0`` one has ``|exp(-lam d_k)| <= 1`` and so::
-
-            |f| >= |a_n| |lam|^n - sum_{j<n} b_j |lam|^j,
-            b_j = |a_j| + sum_k |c_{k,j}|,
-
-        which is positive for ``|lam| > rho``, the unique positive root of the
-        right-hand side (Cauchy).  The neutral roots, being roots, also obey it.
-
-        Raises
-        ------
-        ValueError
-            If a delay is negative at these parameters.
-        """
-        lead, delayed, delay_fns = self._bound_parts
-        vals = self._pv(params, kw)
-        for dfn in delay_fns:
-            d = complex(dfn(*vals))
-            if abs(d.imag) > 1e-12 * max(1.0, abs(d.real)) or d.real < 0:
-                raise ValueError(f"delay {d} of {self.name or 'f'} is not a non-negative real")
-        n = len(lead) - 1
-        a = [abs(complex(fn(*vals))) for fn in lead]
-        b = np.array(a[1:], dtype=float)  # degrees n-1 .. 0
-        for c in delayed:
-            cabs = [abs(complex(fn(*vals))) for fn in c]
-            # align by degree: c has degree len(c)-1 < n
-            b[n - len(cabs):] += cabs
-        an = a[0]
-        if an == 0:
-            raise ValueError(f"leading coefficient of {self.name or 'f'} vanishes")
-        # positive root of an x^n - sum b_j x^j: unique (Descartes); bracket and bisect.
-        poly = np.concatenate(([an], -b))
-        roots = np.roots(poly)
-        real = [r.real for r in roots if abs(r.imag) <= 1e-9 * max(1, abs(r)) and r.real > 0]
-        rho = max(real) if real else 0.0
-        # guard against roundoff: inflate slightly and check the inequality holds
-        rho = rho * (1 + 1e-9) + 1e-12
-        x = rho
-        while an * x**n - sum(bj * x ** (n - 1 - j) for j, bj in enumerate(b)) <= 0:
-            x *= 1.01
-        return float(x)
 
     # ---------------------------------------------------------------- repr/json
     def __repr__(self) -> str:

@@ -1,0 +1,43 @@
+"""Functions derived from a characteristic function, cached on it: :func:`derived_function`.
+
+The one cache of what is derived from a :class:`~ddecont.characteristic.CharacteristicFunction`
+(stored on the function itself, so it lives exactly as long as the function; no global table
+keyed by ``id``), and its main client, the shifted function :func:`shifted_function`
+``g(mu; p, x) = f(mu + x; p)`` that counts roots right of ``Re lam = x`` and bounds them
+left of the axis.  Both are importable from :mod:`ddecont.characteristic`.
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+__all__ = ["derived_function", "shifted_function", "SHIFT_PARAMETER"]
+
+
+def derived_function(cf, key: str, build: Callable[[], object]):
+    """``build()``, computed once per characteristic function ``cf`` and ``key``.
+
+    The one cache of functions derived from a characteristic function (shifted
+    functions for counts right of a line, and the like): stored on ``cf`` itself,
+    so it lives exactly as long as ``cf`` (no global table keyed by ``id``).
+    """
+    memo = cf.__dict__.setdefault("_derived_memo", {})
+    if key not in memo:
+        memo[key] = build()
+    return memo[key]
+
+
+#: Name of the shift parameter ``x`` of :func:`shifted_function`.
+SHIFT_PARAMETER = "_re_shift"
+
+
+def shifted_function(cf):
+    """``g(mu; p, x) = f(mu + x; p)``, ``x`` the parameter :data:`SHIFT_PARAMETER`.
+
+    Built once per ``cf`` (:func:`derived_function`) by :meth:`CharacteristicFunction.shifted`:
+    the neutral roots become ``lam_n - x``.  Counts of ``g`` are counts of ``f`` right of
+    ``Re lam = x``; the modulus bound of ``g`` at ``x = -sigma`` bounds the roots of ``f``
+    with ``Re lam >= -sigma`` about ``-sigma``.
+    """
+    return derived_function(cf, "shifted:" + SHIFT_PARAMETER,
+                            lambda: cf.shifted(SHIFT_PARAMETER))
