@@ -25,9 +25,10 @@ above the step floor, or ``f`` vanishes or is not finite at a sample, the count
 is *not* returned: :class:`~ddecont.errors.RootCountError` is raised, carrying
 a :class:`CountResult` with ``status`` and the suspect points.
 
-The batch engine :func:`winding_numbers` counts for many functions at once
-(one contour shape, scaled and shifted per member), which is what grid scans
-use; :func:`count_zeros` is the single-contour front end.
+The batch engine :func:`~ddecont.roots.winding.winding_numbers` counts for many
+functions at once (one contour shape, scaled and shifted per member), which is
+what grid scans use; :func:`count_zeros` is the single-contour front end.  The
+engine's names are importable from here too.
 """
 
 from __future__ import annotations
@@ -39,20 +40,11 @@ import numpy as np
 
 from ..errors import RootCountError
 from .contours import Contour
+from .winding import (CTOL, MAX_EVALUATIONS, MIN_DISTANCE, N_INITIAL, THETA, WindingBatch,
+                      winding_numbers)
 
 __all__ = ["CountResult", "count_zeros", "winding_numbers", "WindingBatch",
            "THETA", "CTOL", "MIN_DISTANCE", "N_INITIAL", "MAX_EVALUATIONS"]
-
-#: Largest change of ``log f`` accepted across one interval.
-THETA = 0.6
-#: Largest disagreement (trapezoid prediction or second difference) accepted.
-CTOL = 0.05
-#: Default ``min_distance``, relative to the contour's diameter.
-MIN_DISTANCE = 1e-10
-#: Initial samples per contour (spread over pieces by length, at least 16 each).
-N_INITIAL = 128
-#: Default evaluation budget per contour.
-MAX_EVALUATIONS = 200_000
 
 
 class CountResult:
@@ -113,187 +105,6 @@ class CountResult:
         d = json.loads(text)
         d["suspects"] = [complex(x, y) for x, y in d["suspects"]]
         return cls(**d)
-
-
-class WindingBatch:
-    """Per-member arrays returned by :func:`winding_numbers`.
-
-    ``count`` (int, ``-1`` where not certified), ``winding``, ``evaluations``,
-    ``min_abs_f``, ``min_distance``, ``status`` (object array of str),
-    ``suspect`` (complex, the point that caused a failure, else nan).
-    """
-
-    def __init__(self, n):
-        self.count = np.full(n, -1, dtype=int)
-        self.winding = np.zeros(n)
-        self.evaluations = np.zeros(n, dtype=np.int64)
-        self.min_abs_f = np.full(n, np.inf)
-        self.min_distance = np.full(n, np.inf)
-        self.min_distance_at = np.full(n, np.nan + 0j)
-        self.status = np.full(n, "ok", dtype=object)
-        self.suspect = np.full(n, np.nan + 0j)
-
-    def fail(self, members, status, where):
-        members = np.asarray(members)
-        fresh = self.status[members] == "ok"
-        self.status[members[fresh]] = status
-        self.suspect[members[fresh]] = np.asarray(where)[fresh]
-
-
-def _initial_t(contour: Contour, n_initial: int) -> np.ndarray:
-    lengths = np.array([p.length for p in contour.pieces])
-    npp = np.maximum(16, np.ceil(n_initial * lengths / lengths.sum())).astype(int)
-    return np.concatenate([k + np.arange(n) / n for k, n in enumerate(npp)])
-
-
-def _group_min(values, groups, where, cur_val, cur_where):
-    """Update per-group minima ``cur_val`` (and their locations) in place."""
-    if values.size == 0:
-        return
-    order = np.lexsort((values, groups))
-    g = groups[order]
-    first = np.ones(g.size, dtype=bool)
-    first[1:] = g[1:] != g[:-1]
-    idx = order[first]
-    gg = groups[idx]
-    better = values[idx] < cur_val[gg]
-    cur_val[gg[better]] = values[idx][better]
-    cur_where[gg[better]] = where[idx][better]
-
-
-def winding_numbers(evaluate: Callable, contour: Contour, nbatch: int = 1, *,
-                    center=0.0, scale=1.0, with_dlog: bool = True,
-                    n_initial: int = N_INITIAL, theta: float = THETA, ctol: float = CTOL,
-                    min_distance=MIN_DISTANCE, max_evaluations: int = MAX_EVALUATIONS
-                    ) -> WindingBatch:
-    """Certified winding numbers of ``nbatch`` functions about scaled contours.
-
-    Member ``b`` is counted on the contour ``z = center[b] + scale[b] * w``
-    for ``w`` on ``contour``.
-
-    Parameters
-    ----------
-    evaluate : callable
-        ``evaluate(z, b) -> (f, g)`` for flat arrays ``z`` (complex) and
-        ``b`` (member indices); ``g = f'/f`` or ``None`` when ``with_dlog`` is
-        false.
-    contour : Contour
-        The (normalised) shape.
-    center, scale : scalar or array of shape (nbatch,)
-    min_distance : float or array
-        Relative to ``scale * contour.diameter``: a zero closer than this (in
-        the sense of ``|f/f'|``) makes the member's count uncertifiable.
-
-    Returns
-    -------
-    WindingBatch
-    """
-    center = np.broadcast_to(np.asarray(center, dtype=complex), (nbatch,))
-    scale = np.broadcast_to(np.asarray(scale, dtype=float), (nbatch,))
-    size = scale * contour.diameter
-    dmin = np.broadcast_to(np.asarray(min_distance, dtype=float), (nbatch,)) * size
-    step_floor = 1e-3 * dmin
-    out = WindingBatch(nbatch)
-    alive = np.ones(nbatch, dtype=bool)
-
-    def ev(t, b):
-        z = center[b] + scale[b] * contour.point(t)
-        f, g = evaluate(z, b)
-        f = np.asarray(f, dtype=complex)
-        out.evaluations += np.bincount(b, minlength=nbatch)
-        zero = f == 0
-        if np.any(zero):
-            out.fail(b[zero], "root-near-contour", z[zero])
-            alive[b[zero]] = False
-        bad = ~np.isfinite(f)
-        if g is not None:
-            g = np.asarray(g, dtype=complex)
-            bad |= ~np.isfinite(g) & ~zero
-        if np.any(bad):
-            out.fail(b[bad], "not-finite", z[bad])
-            alive[b[bad]] = False
-        absf = np.abs(f)
-        _group_min(absf, b, z, out.min_abs_f, np.full(nbatch, np.nan + 0j))
-        return z, f, g
-
-    t0 = _initial_t(contour, n_initial)
-    m = t0.size
-    b0 = np.repeat(np.arange(nbatch), m)
-    tt = np.tile(t0, nbatch)
-    z0, f0, g0 = ev(tt, b0)
-    nxt = np.arange(b0.size).reshape(nbatch, m)
-    nxt = np.roll(nxt, -1, axis=1).ravel()
-    b, ta = b0, tt
-    tb = np.where(nxt % m == 0, contour.npieces, tt[nxt])
-    za, zb, fa, fb = z0, z0[nxt], f0, f0[nxt]
-    ga, gb = (g0, g0[nxt]) if with_dlog else (None, None)
-
-    while b.size:
-        keep = alive[b]
-        if not np.all(keep):
-            b, ta, tb, za, zb, fa, fb = (x[keep] for x in (b, ta, tb, za, zb, fa, fb))
-            if with_dlog:
-                ga, gb = ga[keep], gb[keep]
-            if not b.size:
-                break
-        dz = zb - za
-        tm = 0.5 * (ta + tb)
-        if with_dlog:
-            lr = np.log(fb / fa)
-            pred = 0.5 * (ga + gb) * dz
-            ok = ((np.abs(ga * dz) < theta) & (np.abs(gb * dz) < theta)
-                  & (np.abs(lr - pred) < ctol))
-            dist = 1.0 / np.maximum(np.abs(ga), np.abs(gb))
-            incr = lr.imag[ok]
-        else:
-            zm, fm, _ = ev(tm, b)
-            l1, l2 = np.log(fm / fa), np.log(fb / fm)
-            ok = ((np.abs(l1) < theta) & (np.abs(l2) < theta) & (np.abs(l2 - l1) < ctol)
-                  & alive[b])
-            dist = np.minimum(np.abs(zm - za) / np.maximum(np.abs(l1), 1e-300),
-                              np.abs(zb - zm) / np.maximum(np.abs(l2), 1e-300))
-            incr = (l1 + l2).imag[ok]
-        out.winding += np.bincount(b[ok], weights=incr, minlength=nbatch)
-        _group_min(dist[ok], b[ok], za[ok], out.min_distance, out.min_distance_at)
-
-        rej = ~ok
-        if not np.any(rej):
-            break
-        br = b[rej]
-        tiny = np.abs(dz[rej]) < step_floor[br]
-        over = out.evaluations[br] > max_evaluations
-        if np.any(tiny):
-            out.fail(br[tiny], "root-near-contour", za[rej][tiny])
-            alive[br[tiny]] = False
-        if np.any(over):
-            out.fail(br[over], "budget", za[rej][over])
-            alive[br[over]] = False
-        sel = rej & alive[b]
-        if not np.any(sel):
-            break
-        bs = b[sel]
-        if with_dlog:
-            zm_s, fm_s, gm_s = ev(tm[sel], bs)
-        else:
-            zm_s, fm_s = zm[sel], fm[sel]
-        b = np.concatenate([bs, bs])
-        ta = np.concatenate([ta[sel], tm[sel]])
-        tb = np.concatenate([tm[sel], tb[sel]])
-        za, zb = np.concatenate([za[sel], zm_s]), np.concatenate([zm_s, zb[sel]])
-        fa, fb = np.concatenate([fa[sel], fm_s]), np.concatenate([fm_s, fb[sel]])
-        if with_dlog:
-            ga, gb = np.concatenate([ga[sel], gm_s]), np.concatenate([gm_s, gb[sel]])
-
-    w = out.winding / (2 * np.pi)
-    out.winding = w
-    near = (out.min_distance < dmin) & (out.status == "ok")
-    out.fail(np.flatnonzero(near), "root-near-contour", out.min_distance_at[near])
-    good = out.status == "ok"
-    nonint = good & (np.abs(w - np.rint(w)) > 1e-6)
-    out.fail(np.flatnonzero(nonint), "not-integer", np.full(nonint.sum(), np.nan + 0j))
-    good = out.status == "ok"
-    out.count[good] = np.rint(w[good]).astype(int)
-    return out
 
 
 _MESSAGES = {
