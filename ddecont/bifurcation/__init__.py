@@ -7,7 +7,10 @@
 * :mod:`.detection` -- test functions (turning point, Bogdanov-Takens,
   zero-Hopf, user type changes) as continuation events;
 * :mod:`.double_hopf` -- crossings of Hopf branches solved by Newton;
-* :mod:`.start` -- starting points from a scan of a scalar indicator.
+* :mod:`.start` -- starting points from scans of an indicator on lines across a box, and the
+  continuation of every curve they meet;
+* :mod:`.envelope` -- views of a set of curves: crossings with lines, the lower/upper
+  envelope, the stability-deciding view.
 
 Convention: ``lam = i*omega`` with ``omega`` real of either sign.
 """

@@ -1,27 +1,71 @@
-"""Starting points for bifurcation curves.
+"""Starting points for bifurcation curves, and the continuation of every curve they meet.
 
 * From a user guess: :meth:`DefiningSystem.solve` (Newton onto the curve).
-* Automatically (:func:`find_starts`): scan a coarse line in one parameter
-  (``line``) at fixed values of the others (``at``) for sign changes of a
-  scalar indicator supplied by the caller -- ``Re`` of the rightmost root, a
-  difference of root counts, ... -- refine each bracket by Brent's method
-  (which converges to a jump of a discontinuous indicator as well), ask the
-  caller's ``guess`` for the remaining unknowns there (e.g. ``omega`` from
-  the imaginary part of the rightmost root), and solve the defining system
-  with the ``at`` values held fixed by Newton.
+* On lines across a box (:func:`scan_lines`): along each line ``p1 = v`` a
+  scalar indicator ``g(v, s)`` is sampled on a grid of a line coordinate
+  ``s`` (a parameter, or any parametrisation of a family of states); each
+  sign change is refined by Brent's method (which converges to a jump of a
+  discontinuous indicator as well) and mapped to a point of the curve.
+  Integer indicators (unstable counts) change rather than change sign:
+  :func:`locate_count_changes` brackets each jump by bisection.
+* On one line of a defining system (:func:`find_starts`): the same scan in
+  one unknown at fixed values of others, then Newton on the square system.
+* :func:`continue_from_starts` continues the curve from each start in turn and
+  skips a start that lies on a branch already continued (:func:`covered`:
+  the branch's polyline crosses the start's line within a tolerance of it),
+  so that each curve of the box is continued once however many lines it
+  crosses.
+
+Sign changes (:func:`sign_change_brackets`): a grid value where the indicator
+is exactly zero is a start by itself (bracket ``(i, i)``); otherwise two
+neighbouring valid values of opposite signs give the bracket ``(i, i + 1)``.
 """
 
 from __future__ import annotations
 
-from typing import Callable, Mapping
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 from scipy.optimize import brentq
 
 from .._validation import check_finite
 from ..errors import ContinuationError
+from .envelope import line_crossings
 
-__all__ = ["StartPoint", "scan_sign_changes", "find_starts"]
+__all__ = ["StartPoint", "box_lines", "sign_change_brackets", "scan_sign_changes",
+           "locate_sign_changes", "locate_count_changes", "scan_lines", "find_starts",
+           "covered", "continue_from_starts"]
+
+#: scipy's default relative tolerance of ``brentq`` (4 machine epsilons).
+BRENT_RTOL = 4 * np.finfo(float).eps
+
+
+def box_lines(lo: float, hi: float, n: int, inset: float = 1e-9) -> np.ndarray:
+    """``n`` equally spaced lines across ``[lo, hi]``, the end ones moved in by ``inset * (hi - lo)``.
+
+    A line on the box's edge would meet the curves where their continuation stops (bound
+    events), so the end lines sit just inside.
+    """
+    span = hi - lo
+    return np.clip(np.linspace(lo, hi, n), lo + inset * span, hi - inset * span)
+
+
+def sign_change_brackets(values, valid=None) -> list:
+    """Index brackets ``(i, j)`` of the sign changes of sampled values.
+
+    ``(i, i)`` where ``values[i] == 0``; ``(i, i + 1)`` where both values are non-zero,
+    of opposite signs.  Only valid points count: finite ones, and where ``valid`` (a boolean
+    array) is true.
+    """
+    v = np.asarray(values, dtype=float)
+    ok = np.isfinite(v)
+    if valid is not None:
+        ok &= np.asarray(valid, dtype=bool)
+    s = np.where(ok, np.sign(v), np.nan)
+    zero = np.flatnonzero(s == 0)
+    pair = np.flatnonzero(s[:-1] * s[1:] < 0)
+    out = [(int(i), int(i)) for i in zero] + [(int(i), int(i) + 1) for i in pair]
+    return sorted(out)
 
 
 def scan_sign_changes(fn: Callable[[float], float], grid) -> list:
@@ -38,13 +82,96 @@ def scan_sign_changes(fn: Callable[[float], float], grid) -> list:
         if not np.isfinite(s):
             raise ValueError(f"indicator is not finite at {c!r}: {s!r}")
         vals.append(s)
+    return [(grid[i], grid[j]) for i, j in sign_change_brackets(vals)]
+
+
+def locate_sign_changes(fn: Callable[[float], float], grid, *, values=None, valid=None,
+                        xtol: float | None = None, rtol: float = BRENT_RTOL) -> list:
+    """Zeros of ``fn`` at its sign changes on ``grid``, refined by Brent's method.
+
+    ``values`` are ``fn`` on the grid when already computed (vectorised), else ``fn`` is
+    called at each grid value; ``valid`` as in :func:`sign_change_brackets`.  ``xtol``
+    defaults to ``1e-12 (1 + |lo|)`` of each bracket ``[lo, hi]``.
+    """
+    grid = np.asarray(grid, dtype=float)
+    if values is None:
+        values = [float(fn(float(c))) for c in grid]
     out = []
-    for k in range(len(grid)):
-        if vals[k] == 0:
-            out.append((grid[k], grid[k]))
-        elif k + 1 < len(grid) and vals[k + 1] != 0 and np.sign(vals[k]) != np.sign(vals[k + 1]):
-            out.append((grid[k], grid[k + 1]))
+    for i, j in sign_change_brackets(values, valid):
+        a, b = float(grid[i]), float(grid[j])
+        if i == j:
+            out.append(a)
+            continue
+        tol = 1e-12 * (1 + abs(a)) if xtol is None else xtol
+        out.append(float(brentq(fn, a, b, xtol=tol, rtol=rtol)))
     return out
+
+
+def locate_count_changes(count: Callable[[float], int | None], grid, *,
+                         xtol: float = 1e-10) -> list:
+    """Jumps of an integer indicator (e.g. an unstable count) on ``grid``, bracketed by bisection.
+
+    ``count(s)`` may return ``None`` where it is unknown; such points bracket nothing.
+    Returns ``[(lo, hi, count_lo, count_hi)]`` with ``hi - lo <= xtol (1 + |lo|)`` and
+    ``count(lo) == count_lo != count_hi == count(hi)``; a bisection point where the count is
+    unknown or is a third value stops that bracket where it is (still a change).
+    """
+    grid = np.asarray(grid, dtype=float)
+    vals = [count(float(c)) for c in grid]
+    out = []
+    for k in range(len(grid) - 1):
+        lo, hi, clo, chi = float(grid[k]), float(grid[k + 1]), vals[k], vals[k + 1]
+        if clo is None or chi is None or clo == chi:
+            continue
+        while hi - lo > xtol * (1 + abs(lo)):
+            mid = 0.5 * (lo + hi)
+            cm = count(mid)
+            if cm == clo:
+                lo = mid
+            elif cm == chi:
+                hi = mid
+            else:
+                break
+        out.append((lo, hi, clo, chi))
+    return out
+
+
+def scan_lines(lines, grid, indicator: Callable, *, valid: Callable | None = None,
+               point: Callable | None = None, xtol: float | None = None,
+               rtol: float = BRENT_RTOL) -> list:
+    """Starts on lines across a box: the sign changes of ``indicator(v, s)`` along each line.
+
+    Parameters
+    ----------
+    lines : sequence of float
+        Values ``v`` of the line parameter (e.g. :func:`box_lines`).
+    grid : array
+        Samples of the line coordinate ``s``.
+    indicator : callable
+        ``indicator(v, s)``, vectorised in ``s`` (a scalar result is broadcast); its zeros
+        are the curve's points on the line.
+    valid : callable, optional
+        ``valid(v, s) -> bool array``: where a sample counts (e.g. inside the box, where the
+        state exists).
+    point : callable, optional
+        ``point(v, s) -> start`` for a located zero ``s`` (default ``(v, s)``).
+    xtol, rtol : float
+        Brent tolerances (:func:`locate_sign_changes`).
+
+    Returns
+    -------
+    list
+        Starts, line by line, ``s`` ascending on each line.
+    """
+    grid = np.asarray(grid, dtype=float)
+    starts = []
+    for v in lines:
+        vals = np.broadcast_to(np.asarray(indicator(v, grid), dtype=float), grid.shape)
+        ok = None if valid is None else valid(v, grid)
+        for s in locate_sign_changes(lambda s, v=v: float(indicator(v, s)), grid, values=vals,
+                                     valid=ok, xtol=xtol, rtol=rtol):
+            starts.append((v, s) if point is None else point(v, s))
+    return starts
 
 
 class StartPoint:
@@ -99,7 +226,7 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     n : int
         Grid points on the line.
     refine : bool
-        Refine brackets by Brent's method before Newton.
+        Refine brackets by Brent's method before Newton (else the bracket's lower end).
 
     Returns
     -------
@@ -124,9 +251,13 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         v[line] = c
         return float(indicator(v))
 
+    grid = np.linspace(lo, hi, n)
+    if refine:
+        crossings = locate_sign_changes(ind, grid)
+    else:
+        crossings = [a for a, _ in scan_sign_changes(ind, grid)]
     out = []
-    for a, b in scan_sign_changes(ind, np.linspace(lo, hi, n)):
-        c = a if a == b or not refine else brentq(ind, a, b, xtol=1e-12 * (1 + abs(a)))
+    for c in crossings:
         v = dict(base)
         v[line] = c
         g = dict(guess(v))
@@ -142,3 +273,54 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         out.append(StartPoint(x, {u: float(vals[u]) for u in system.unknowns}, c, True,
                               "converged"))
     return out
+
+
+def covered(x, branches: Sequence, col: int, tol) -> bool:
+    """Whether the point ``x`` lies on one of the continued ``branches``.
+
+    ``x`` is on a branch when the branch's polyline crosses the line ``u[col] = x[col]``
+    (:func:`~.envelope.line_crossings`) at a point ``q`` with ``|q[j] - x[j]| < tol[j]`` for
+    every ``j != col`` (``tol`` one entry per unknown; ``inf`` ignores that unknown).
+    """
+    x = np.asarray(x, dtype=float)
+    others = [j for j in range(x.size) if j != col]
+    return any(all(abs(q[j] - x[j]) < tol[j] for j in others)
+               for br in branches for q in line_crossings(br.points, col, x[col]))
+
+
+def continue_from_starts(system, starts: Sequence, *, line: int, tol, describe: Callable = None,
+                         progress: Callable | None = None, **continue_kw):
+    """Continue the curve through each start not already on a branch (:func:`covered`).
+
+    Each start (a vector in ``system.unknowns``) is continued both ways by
+    :meth:`DefiningSystem.continue_curve` (keywords ``params``, ``events``, ``bounds``, ...);
+    a start that is on a branch found before (crossing the start's line ``x[line]`` within
+    ``tol``) is skipped.  A start whose continuation raises is reported and skipped; a branch
+    that ends ``failed`` is kept (what it has) and reported.
+
+    Returns
+    -------
+    (list of Branch, list of str)
+        The branches in the order found and the messages (``"start <describe(x)>: ..."``,
+        ``"branch from <describe(x)>: ..."``).
+    """
+    if describe is None:
+        def describe(x):
+            return ", ".join(f"{u}={c:.6g}" for u, c in zip(system.unknowns, x))
+    branches, messages = [], []
+    for s in starts:
+        x = np.array(s, dtype=float)
+        if covered(x, branches, line, tol):
+            continue
+        label = describe(x)
+        if progress:
+            progress(f"continuing from {label}")
+        try:
+            br = system.continue_curve(x, both_ways=True, **continue_kw)
+        except ContinuationError as exc:
+            messages.append(f"start {label}: {exc}")
+            continue
+        if br.status == "failed":
+            messages.append(f"branch from {label}: {br.message}")
+        branches.append(br)
+    return branches, messages

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..bifurcation.blocks import cf_values
 from ..bifurcation.curve_search import batch_counts, search_curves
+from ..bifurcation.envelope import deciding_view, refined_crossings
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
                                       hopf_frequency_guesses)
 from ..errors import ContinuationError
@@ -183,37 +184,33 @@ def envelope(curves, n: int = 25):
     ``{p1, p2, "omega": 0}`` (fold), ``gaps`` the ``p1`` values with no crossing.
     Only curves of the model's own equilibrium count (numeric case: the state
     at the crossing must be the one the model's equilibrium solver finds).
+    Computed by the engine (:func:`ddecont.bifurcation.envelope.deciding_view`) from the
+    continued curves, each crossing refined by Newton with ``p1`` fixed.
     """
     S = curves._systems
     p1, p2 = curves.p1, curves.p2
     (lo1, hi1), (lo2, hi2) = curves.box
     system = S.hopf() if curves.kind == "hopf" else S.fold()
-    i1 = system.index(p1)
+
+    def crossings(c, v):
+        return refined_crossings(system, c.branch.points, p1, float(v), scale=hi1 - lo1,
+                                 errors=(ContinuationError, ValueError, ArithmeticError))
+
+    def accept(k, x, v):
+        x = dict(zip(system.unknowns, x))
+        return lo2 - 1e-9 <= x[p2] <= hi2 + 1e-9 and _own(S, float(v), x) and \
+            kind_ok(curves.kind, x)
+
     points, gaps = [], []
-    for v in np.linspace(lo1, hi1, n):
-        best = None
-        square = system.fix({p1: float(v)})
-        for c in curves.curves:
-            P = c.branch.points
-            dv = P[:, i1] - v
-            dv[np.abs(dv) <= 1e-9 * (hi1 - lo1)] = 0.0  # a curve ending on the line
-            for i in np.flatnonzero(dv[:-1] * dv[1:] <= 0):
-                a, b = P[i], P[i + 1]
-                u = 0.0 if a[i1] == b[i1] else (v - a[i1]) / (b[i1] - a[i1])
-                guess = dict(system.values(a + u * (b - a)))
-                try:
-                    x = dict(zip(square.unknowns, square.solve(guess)))
-                except (ContinuationError, ValueError, ArithmeticError):
-                    continue
-                if not lo2 - 1e-9 <= x[p2] <= hi2 + 1e-9 or not _own(S, float(v), x):
-                    continue
-                if kind_ok(curves.kind, x) and (best is None or x[p2] < best[p2]):
-                    best = x
-        if best is None:
+    view = deciding_view(curves.curves, np.linspace(lo1, hi1, n), crossings, system.index(p2),
+                         how="min", accept=accept)
+    for v, k, x in view:
+        if k is None:
             gaps.append(float(v))
-        else:
-            points.append({p1: float(v), p2: float(best[p2]),
-                           "omega": abs(float(best.get("omega", 0.0)))})
+            continue
+        best = dict(zip(system.unknowns, x))
+        points.append({p1: float(v), p2: float(best[p2]),
+                       "omega": abs(float(best.get("omega", 0.0)))})
     return points, gaps
 
 

@@ -35,7 +35,8 @@ import time
 
 import numpy as np
 
-from ...errors import ContinuationError, DdecontError
+from ...bifurcation.envelope import deciding_crossing, refined_crossings, view_switches
+from ...errors import DdecontError
 from ...roots import count_unstable
 from . import rotating_curves as rot
 from .characteristic import rotating_homogeneous
@@ -46,34 +47,26 @@ __all__ = ["rotating_boundary_curve", "locus_crossings", "boundary_at"]
 
 def locus_crossings(system, br, A):
     """Points ``(a, tau, Omega)`` of ``br`` on the line ``a = A`` (Newton with ``a`` fixed)."""
-    fixed = system.fix(a=A)
-    out = []
-    for q in rot.line_crossings(br.points, 0, A):
-        try:
-            x = fixed.solve({"tau": q[1], "Omega": q[2]})
-        except ContinuationError:
-            continue
-        if abs(x[0] - q[1]) > 0.05 or any(abs(x[0] - o[1]) < 1e-9 for o in out):
-            continue
-        out.append(np.array([A, x[0], x[1]]))
-    return out
+    return refined_crossings(system, br.points, "a", A, ordinate="tau", max_shift=0.05)
 
 
 def boundary_at(loci, A, m, alpha, branch, delta=1e-6):
     """Largest-tau crossing on ``a = A`` with unstable roots below it, or None.
 
-    ``loci`` is a list of ``(kind, system, branch_index, Branch)``.
+    ``loci`` is a list of ``(kind, system, branch_index, Branch)``; the engine's
+    :func:`~ddecont.bifurcation.envelope.deciding_crossing` (``how="max"``) over them, a
+    crossing counting when the quartic has unstable roots at ``tau - delta``.
     """
-    best = None
-    for kind, system, k, br in loci:
-        for x in locus_crossings(system, br, A):
-            below = rot.rotating_unstable_count(A, x[1] - delta, m, alpha, branch, near=x[2])
-            if not below:
-                continue
-            if best is None or x[1] > best["x"][1]:
-                above = rot.rotating_unstable_count(A, x[1] + delta, m, alpha, branch, near=x[2])
-                best = {"x": x, "kind": kind, "k": k, "below": below, "above": above}
-    return best
+    def count(x, dt):
+        return rot.rotating_unstable_count(A, x[1] + dt, m, alpha, branch, near=x[2])
+
+    best = deciding_crossing(loci, lambda L: locus_crossings(L[1], L[3], A), 1, how="max",
+                             accept=lambda i, x: bool(count(x, -delta)))
+    if best is None:
+        return None
+    i, x = best
+    kind, _, k, _ = loci[i]
+    return {"x": x, "kind": kind, "k": k, "below": count(x, -delta), "above": count(x, delta)}
 
 
 def _homogeneous(x, m, alpha, beta, delta, branch=0):
@@ -97,15 +90,14 @@ def _key(b):
     return None if b is None else (b["kind"], b["k"])
 
 
-def rotating_boundary_curve(params, n_envelope=101, progress=None):
-    """``(branches, special_points, segments, status, message, info)`` for ``rotating-boundary``."""
-    t0 = time.perf_counter()
-    m, alpha, beta, branch = params["m"], params["alpha"], params["beta"], params["branch"]
-    a_min, a_max = params["a_min"], params["a_max"]
+def _loci(params, progress):
+    """Every locus branch ``(kind, system, k, Branch)``, the messages, turning and zero-Hopf points."""
+    m, alpha, branch = params["m"], params["alpha"], params["branch"]
     loci, msgs, turning, zero_hopf = [], [], [], []
     for kind in rot.ROTATING_LOCI:
-        system, brs, ms = rot.locus_branches(kind, a_min, a_max, params["tau_max"], m, alpha,
-                                             branch, progress=progress)
+        system, brs, ms = rot.locus_branches(kind, params["a_min"], params["a_max"],
+                                             params["tau_max"], m, alpha, branch,
+                                             progress=progress)
         msgs += ms
         for k, br in enumerate(brs):
             loci.append((kind, system, k, br))
@@ -116,51 +108,49 @@ def rotating_boundary_curve(params, n_envelope=101, progress=None):
                     zero_hopf.append({"type": "zero-hopf", "a": float(e.point[0]),
                                       "tau": float(e.point[1]), "Omega": float(e.point[2]),
                                       "with": e.data.get("with"), "on_max_tau_line": False})
-    delta = 1e-6 * params["tau_max"]
-    if progress:
-        progress(f"rotating-boundary: {len(loci)} locus branch(es), {n_envelope} lines a = const")
-    grid = np.linspace(a_min, a_max, n_envelope)
-    found = [(A, boundary_at(loci, A, m, alpha, branch, delta)) for A in grid]
-    specials, extra, box_jumps = [], [], []
-    for (A0, b0), (A1, b1) in zip(found[:-1], found[1:]):
-        if _key(b0) == _key(b1) or b0 is None or b1 is None:
-            continue
-        lo, hi = A0, A1  # bisection: which locus gives the maximum
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            bm = boundary_at(loci, mid, m, alpha, branch, delta)
-            if _key(bm) == _key(b0):
-                lo, b0 = mid, bm
-            else:
-                hi, b1 = mid, bm
-            if hi - lo < 1e-11 * (1 + abs(lo)):
-                break
-        if b0 is None or b1 is None:
-            continue
-        jump = abs(b0["x"][1] - b1["x"][1])
-        extra += [(lo, b0), (hi, b1)]
-        if jump < 1e-5:
-            kinds = {b0["kind"], b1["kind"]}
-            typ = "zero-hopf" if "rotating-saddle-node" in kinds else "type-change"
-            specials.append({"type": typ, "a": 0.5 * (lo + hi), "tau": float(b0["x"][1]),
-                             "between": [b0["kind"], b1["kind"]], "on_max_tau_line": True})
-            continue
-        upper = b0 if b0["x"][1] > b1["x"][1] else b1
-        tp = [t for t in turning if (t[0], t[1]) == _key(upper)]
-        tp = min(tp, key=lambda t: abs(t[2][0] - lo), default=None)
-        jump = {"a": float(lo), "tau_from": float(b0["x"][1]), "tau_to": float(b1["x"][1]),
-                "from": b0["kind"], "to": b1["kind"]}
-        if tp is None or abs(tp[2][0] - lo) > 1e-6 * (1 + abs(lo)):
-            # the upper locus ends otherwise: it leaves the box (tau_max) or the existence region
-            jump["reason"] = ("leaves the box at tau_max" if upper["x"][1] >= params["tau_max"]
-                              * (1 - 1e-6) else "locus ends (existence boundary of the state)")
-            box_jumps.append(jump)
-            continue
-        specials.append({"type": "turning-point", "a": float(tp[2][0]), "tau": float(tp[2][1]),
-                         "locus": upper["kind"], "jump": jump, "on_max_tau_line": True})
-    allpts = sorted([f for f in found if f[1] is not None] + extra, key=lambda f: f[0])
-    points = [_point(b, m, alpha, beta, delta, branch) for _, b in allpts]
-    specials += [z for z in zero_hopf if a_min <= z["a"] <= a_max]
+    return loci, msgs, turning, zero_hopf
+
+
+def _switch(at, lo, hi, b0, b1, turning, tau_max):
+    """Locate by bisection in ``a`` where the locus giving the maximum changes, and classify it.
+
+    Returns ``(kind, value, ends)``: ``kind`` ``"special"`` (a junction: zero-Hopf or type
+    change; or a turning point with its jump), ``"jump"`` (the upper locus leaves the box or
+    the existence region) or ``None``; ``ends`` the two bracketing ``(a, boundary)`` pairs.
+    """
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        bm = at(mid)
+        if _key(bm) == _key(b0):
+            lo, b0 = mid, bm
+        else:
+            hi, b1 = mid, bm
+        if hi - lo < 1e-11 * (1 + abs(lo)):
+            break
+    if b0 is None or b1 is None:
+        return None, None, []
+    ends = [(lo, b0), (hi, b1)]
+    if abs(b0["x"][1] - b1["x"][1]) < 1e-5:
+        kinds = {b0["kind"], b1["kind"]}
+        typ = "zero-hopf" if "rotating-saddle-node" in kinds else "type-change"
+        return "special", {"type": typ, "a": 0.5 * (lo + hi), "tau": float(b0["x"][1]),
+                           "between": [b0["kind"], b1["kind"]], "on_max_tau_line": True}, ends
+    upper = b0 if b0["x"][1] > b1["x"][1] else b1
+    tp = [t for t in turning if (t[0], t[1]) == _key(upper)]
+    tp = min(tp, key=lambda t: abs(t[2][0] - lo), default=None)
+    jump = {"a": float(lo), "tau_from": float(b0["x"][1]), "tau_to": float(b1["x"][1]),
+            "from": b0["kind"], "to": b1["kind"]}
+    if tp is None or abs(tp[2][0] - lo) > 1e-6 * (1 + abs(lo)):
+        # the upper locus ends otherwise: it leaves the box (tau_max) or the existence region
+        jump["reason"] = ("leaves the box at tau_max" if upper["x"][1] >= tau_max
+                          * (1 - 1e-6) else "locus ends (existence boundary of the state)")
+        return "jump", jump, ends
+    return "special", {"type": "turning-point", "a": float(tp[2][0]), "tau": float(tp[2][1]),
+                       "locus": upper["kind"], "jump": jump, "on_max_tau_line": True}, ends
+
+
+def _segments(points):
+    """Runs of points on one locus branch, with the counts at each run's middle point."""
     segments, i0 = [], 0
     for i in range(1, len(points) + 1):
         if i == len(points) or (points[i]["locus"], points[i]["locus_branch"]) != \
@@ -172,6 +162,39 @@ def rotating_boundary_curve(params, n_envelope=101, progress=None):
                              "homogeneous_unstable_above": mid["homogeneous_unstable_above"],
                              "stability_boundary": mid["unstable_above"] == 0})
             i0 = i
+    return segments
+
+
+def rotating_boundary_curve(params, n_envelope=101, progress=None):
+    """``(branches, special_points, segments, status, message, info)`` for ``rotating-boundary``.
+
+    The boundary on ``n_envelope`` lines ``a = const`` (:func:`boundary_at`), the changes of
+    the deciding locus between neighbouring lines located by bisection (:func:`_switch`).
+    """
+    t0 = time.perf_counter()
+    m, alpha, beta, branch = params["m"], params["alpha"], params["beta"], params["branch"]
+    a_min, a_max = params["a_min"], params["a_max"]
+    loci, msgs, turning, zero_hopf = _loci(params, progress)
+    delta = 1e-6 * params["tau_max"]
+    if progress:
+        progress(f"rotating-boundary: {len(loci)} locus branch(es), {n_envelope} lines a = const")
+
+    def at(A):
+        return boundary_at(loci, A, m, alpha, branch, delta)
+
+    found = [(A, at(A)) for A in np.linspace(a_min, a_max, n_envelope)]
+    specials, extra, box_jumps = [], [], []
+    for i in view_switches([_key(b) for _, b in found]):
+        (A0, b0), (A1, b1) = found[i], found[i + 1]
+        what, value, ends = _switch(at, A0, A1, b0, b1, turning, params["tau_max"])
+        extra += ends
+        if what == "special":
+            specials.append(value)
+        elif what == "jump":
+            box_jumps.append(value)
+    allpts = sorted([f for f in found if f[1] is not None] + extra, key=lambda f: f[0])
+    points = [_point(b, m, alpha, beta, delta, branch) for _, b in allpts]
+    specials += [z for z in zero_hopf if a_min <= z["a"] <= a_max]
     missing = [float(A) for A, b in found if b is None]
     if missing:
         msgs.append(f"{len(missing)} line(s) a = const without an unstable region below tau_max "
@@ -180,7 +203,7 @@ def rotating_boundary_curve(params, n_envelope=101, progress=None):
             "other_jumps": box_jumps,
             "explanation": _explain(specials)}
     status = "ok" if points else "empty"
-    return [points], specials, segments, status, "; ".join(msgs), info
+    return [points], specials, _segments(points), status, "; ".join(msgs), info
 
 
 def _explain(specials) -> str:

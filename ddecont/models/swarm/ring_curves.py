@@ -31,10 +31,11 @@ import numpy as np
 import sympy as sp
 
 from ...bifurcation import double_hopf_system, hopf_system, intersect_polylines
+from ...bifurcation.envelope import deciding_view, refined_crossings, view_switches
+from ...bifurcation.start import box_lines, continue_from_starts
 from ...continuation import ContinuationParameters, Event
 from ...errors import ContinuationError
 from .characteristic import ring_first_harmonic, symbolic_family
-from .rotating_curves import line_crossings
 
 __all__ = ["ring_pq", "ring_hopf_points_at", "ring_hopf_branches", "ring_envelope"]
 
@@ -134,6 +135,10 @@ def ring_hopf_branches(a_min, a_max, tau_max, m=1.0, alpha=1.0, beta=1.0, n_line
                        progress=None):
     """Continue every ring Hopf branch met on ``n_lines`` lines ``a = const``.
 
+    The starts are all Hopf points on each line (:func:`ring_hopf_points_at`); the engine's
+    :func:`~ddecont.bifurcation.start.continue_from_starts` continues each one that is not on a
+    branch found before (``|d tau| < 2e-3``, ``|d omega| < 2e-2`` on the start's line).
+
     Returns ``(system, branches, messages)``; branches in ``(omega, a, tau)``.
     """
     cf = ring_first_harmonic()
@@ -144,72 +149,38 @@ def ring_hopf_branches(a_min, a_max, tau_max, m=1.0, alpha=1.0, beta=1.0, n_line
                                     max_angle=0.2)
     bounds = {"a": (a_min, a_max), "tau": (0.0, tau_max)}
     events = [Event("turning-point", lambda x, t: t[1], uses_tangent=True)]
-    lines = np.linspace(a_min, a_max, n_lines)
-    lines = np.clip(lines, a_min + 1e-9 * span, a_max - 1e-9 * span)
-    branches, messages = [], []
-    for A in lines:
-        for w, t in ring_hopf_points_at(A, tau_max * (1 - 1e-9), m, alpha):
-            if _covered((w, A, t), branches):
-                continue
-            if progress:
-                progress(f"ring-hopf: continuing from a={A:.4g}, tau={t:.6g}, omega={w:.6g}")
-            try:
-                br = system.continue_curve(np.array([w, A, t]), both_ways=True, params=params,
-                                           events=events, bounds=bounds)
-            except ContinuationError as exc:
-                messages.append(f"start a={A:.6g} tau={t:.6g}: {exc}")
-                continue
-            if br.status == "failed":
-                messages.append(f"branch from a={A:.6g}, tau={t:.6g}: {br.message}")
-            branches.append(br)
+    starts = [(w, A, t) for A in box_lines(a_min, a_max, n_lines)
+              for w, t in ring_hopf_points_at(A, tau_max * (1 - 1e-9), m, alpha)]
+    say = (lambda s: progress(f"ring-hopf: {s}")) if progress else None
+    branches, messages = continue_from_starts(
+        system, starts, line=1, tol=(10 * _COVER_TOL, 0.0, _COVER_TOL),
+        describe=lambda x: f"a={x[1]:.6g}, tau={x[2]:.6g}", progress=say, params=params,
+        events=events, bounds=bounds)
     return system, branches, messages
 
 
-def _covered(start, branches, tol=2e-3):
-    w, A, T = start
-    return any(abs(q[2] - T) < tol and abs(q[0] - w) < 10 * tol
-               for br in branches for q in line_crossings(br.points, 1, A))
-
-
-def crossings_at(system, branch, A, ia, it):
-    """Points of ``branch`` on the line ``a = A``, refined by Newton with ``a`` fixed."""
-    fixed = system.fix(a=A)
-    out = []
-    for q in line_crossings(branch.points, ia, A):
-        guess = {k: q[j] for j, k in enumerate(system.unknowns) if k != "a"}
-        try:
-            x = fixed.solve(guess)
-        except ContinuationError:
-            continue
-        vals = dict(zip(fixed.unknowns, x))
-        vals["a"] = A
-        if abs(vals["tau"] - q[it]) > 0.05 or any(abs(vals["tau"] - o["tau"]) < 1e-9 for o in out):
-            continue
-        out.append(vals)
-    return out
+#: A start within this ``tau`` of a continued branch on its line is that branch.
+_COVER_TOL = 2e-3
 
 
 def ring_envelope(system, branches, a_grid):
     """Lower envelope: per ``a`` the lowest-tau Hopf point over all branches.
 
-    Returns ``(points, double_hopf)``: ``points`` a list of dicts
-    ``{a, tau, omega, family}`` (``family`` = branch index), and the
-    double-Hopf points where the lowest family switches.
+    The engine's stability-deciding view (:func:`~ddecont.bifurcation.envelope.deciding_view`)
+    of the branches, each crossing of a line ``a = A`` refined by Newton with ``a`` fixed.
+    Returns ``(points, double_hopf)``: ``points`` a list of dicts ``{omega, a, tau, family}``
+    (``family`` = branch index), and the double-Hopf points where the lowest family switches
+    (the two families' polylines crossed in ``(a, tau)``, solved on the 4 x 4 system).
     """
-    pts = []
-    for A in a_grid:
-        best = None
-        for k, br in enumerate(branches):
-            for v in crossings_at(system, br, A, 1, 2):
-                if best is None or v["tau"] < best["tau"]:
-                    best = dict(v, family=k)
-        if best is not None:
-            pts.append(best)
+    def crossings(br, A):
+        return refined_crossings(system, br.points, "a", A, ordinate="tau", max_shift=0.05)
+
+    view = deciding_view(branches, a_grid, crossings, system.index("tau"), how="min")
+    pts = [dict(zip(system.unknowns, x), family=k) for _, k, x in view if k is not None]
     switches = []
     dh = double_hopf_system(system)
-    for p, q in zip(pts[:-1], pts[1:]):
-        if p["family"] == q["family"]:
-            continue
+    for n in view_switches([p["family"] for p in pts]):
+        p, q = pts[n], pts[n + 1]
         b1, b2 = branches[p["family"]], branches[q["family"]]
         for i, j, u, v, _ in intersect_polylines(b1.points[:, 1:3], b2.points[:, 1:3]):
             x1 = (1 - u) * b1.points[i] + u * b1.points[i + 1]

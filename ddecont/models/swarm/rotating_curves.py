@@ -36,11 +36,11 @@ from functools import lru_cache
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import brentq
 
 from ...bifurcation import locus_system
+from ...bifurcation.envelope import line_crossings  # noqa: F401  (kept importable from here)
+from ...bifurcation.start import box_lines, continue_from_starts, scan_lines
 from ...continuation import ContinuationParameters, Event
-from ...errors import ContinuationError
 from . import conditions as cond
 from . import derivation as d
 
@@ -49,31 +49,6 @@ __all__ = ["line_crossings", "ROTATING_LOCI", "rotating_functions", "quartic_roo
 
 VARS = (d.a, d.tau, d.m, d.alpha, d.Omega)
 ROTATING_LOCI = ("rotating-saddle-node", "rotating-double-hopf", "rotating-hopf")
-
-
-def line_crossings(P, col, A, tol=1e-9):
-    """Linear interpolants of the polyline ``P`` (rows) on the hyperplane ``P[:, col] = A``.
-
-    End points within ``tol`` (relative) of ``A`` count (located bound events
-    sit there to rounding); repeated points are merged.
-    """
-    P = np.asarray(P, dtype=float)
-    eps = tol * max(1.0, abs(A))
-    out = []
-    for i in range(len(P) - 1):
-        a0, a1 = P[i, col] - A, P[i + 1, col] - A
-        if abs(a0) <= eps:
-            q = P[i]
-        elif abs(a1) <= eps:
-            q = P[i + 1]
-        elif a0 * a1 < 0:
-            u = a0 / (a0 - a1)
-            q = (1 - u) * P[i] + u * P[i + 1]
-        else:
-            continue
-        if not any(np.allclose(q, o, rtol=0, atol=1e-12) for o in out):
-            out.append(q)
-    return out
 
 
 _FUNCTION_NAMES = ("eq8", "c4", "c3", "c2", "c1", "c0", "sn", "dh", "hopf", "disc", "R2", "kappa")
@@ -171,28 +146,35 @@ def _system(kind, m, alpha):
 
 
 def locus_starts(kind, a_values, tau_max, m=1.0, alpha=1.0, branch=0, n_scan=1500) -> list:
-    """Points ``(a, tau, Omega)`` of the locus on vertical lines ``a = const`` (sign changes of h)."""
-    h = _LOCUS_H[kind]
-    f, _ = rotating_functions()[h]
+    """Points ``(a, tau, Omega)`` of the locus on vertical lines ``a = const`` (sign changes of h).
+
+    On each line the rotating states are ``x = Omega tau`` in ``(2 pi n, 2 pi (n+1))``
+    (``Omega^2 = a (1 - cos x)/m``, ``tau = x/Omega``); ``h`` is sampled at ``n_scan`` values
+    of ``x`` where ``tau <= tau_max`` and ``R^2 > 0`` (Eq. 9), and each sign change is solved
+    by Brent's method (:func:`ddecont.bifurcation.start.scan_lines`).
+    """
+    f, _ = rotating_functions()[_LOCUS_H[kind]]
     fR = rotating_functions()["R2"][0]
     lo, hi = 2 * math.pi * branch, 2 * math.pi * (branch + 1)
     x = np.linspace(lo, hi, n_scan + 2)[1:-1]
-    starts = []
-    for A in a_values:
-        def state(xx):
-            Om = np.sqrt(A * (1 - np.cos(xx)) / m)
-            return Om, xx / Om
-        Om, T = state(x)
-        hv = f(A, T, m, alpha, Om) * np.ones_like(x)
-        ok = (T <= tau_max) & (fR(A, T, m, alpha, Om) > 0)
-        for i in np.nonzero(ok[:-1] & ok[1:] & (np.sign(hv[:-1]) != np.sign(hv[1:])))[0]:
-            def hx(xx):
-                o, t = state(xx)
-                return float(f(A, t, m, alpha, o))
-            xs = brentq(hx, x[i], x[i + 1], xtol=1e-15, rtol=1e-15)
-            o, t = state(xs)
-            starts.append((float(A), float(t), float(o)))
-    return starts
+
+    def state(A, xx):
+        Om = np.sqrt(A * (1 - np.cos(xx)) / m)
+        return Om, xx / Om
+
+    def h(A, xx):
+        Om, T = state(A, xx)
+        return f(A, T, m, alpha, Om)
+
+    def exists(A, xx):
+        Om, T = state(A, xx)
+        return (T <= tau_max) & (fR(A, T, m, alpha, Om) > 0)
+
+    def point(A, xs):
+        o, t = state(A, xs)
+        return (float(A), float(t), float(o))
+
+    return scan_lines(a_values, x, h, valid=exists, point=point, xtol=1e-15, rtol=1e-15)
 
 
 def _events(system, kind, m, alpha, branch):
@@ -223,12 +205,6 @@ def _events(system, kind, m, alpha, branch):
     return ev
 
 
-def _covered(start, branches, tol=2e-3):
-    """Is ``start`` on one of the computed branches (crossing of its polyline with a = const)?"""
-    A, T, _ = start
-    return any(abs(q[1] - T) < tol for br in branches for q in line_crossings(br.points, 0, A))
-
-
 def locus_branches(kind, a_min, a_max, tau_max, m=1.0, alpha=1.0, branch=0, n_lines=17,
                    progress=None):
     """Continue every branch of a rotating locus that crosses one of ``n_lines`` lines ``a = const``.
@@ -242,24 +218,13 @@ def locus_branches(kind, a_min, a_max, tau_max, m=1.0, alpha=1.0, branch=0, n_li
     params = ContinuationParameters(h_initial=span / 400, h_max=span / 80, h_min=1e-9,
                                     max_steps=4000, tol_residual=1e-12, tol_step=1e-12,
                                     max_angle=0.2)
-    lines = np.linspace(a_min, a_max, n_lines)
-    lines = np.clip(lines, a_min + 1e-9 * span, a_max - 1e-9 * span)
-    starts = locus_starts(kind, lines, tau_max, m, alpha, branch)
+    starts = locus_starts(kind, box_lines(a_min, a_max, n_lines), tau_max, m, alpha, branch)
     events = _events(system, kind, m, alpha, branch)
     bounds = {"a": (a_min, a_max), "tau": (0.0, tau_max), "Omega": (1e-9, None)}
-    branches, messages = [], []
-    for s in starts:
-        if _covered(s, branches):
-            continue
-        if progress:
-            progress(f"{kind}: continuing from a={s[0]:.4g}, tau={s[1]:.6g}")
-        try:
-            br = system.continue_curve(np.array(s), both_ways=True, params=params, events=events,
-                                       bounds=bounds)
-        except ContinuationError as exc:
-            messages.append(f"start a={s[0]:.6g} tau={s[1]:.6g}: {exc}")
-            continue
-        if br.status == "failed":
-            messages.append(f"branch from a={s[0]:.6g}: {br.message}")
-        branches.append(br)
+    say = (lambda s: progress(f"{kind}: {s}")) if progress else None
+    # a start within 2e-3 in tau of a branch crossing its line a = const is on that branch
+    branches, messages = continue_from_starts(
+        system, starts, line=0, tol=(0.0, 2e-3, math.inf),
+        describe=lambda x: f"a={x[0]:.6g}, tau={x[1]:.6g}", progress=say, params=params,
+        events=events, bounds=bounds)
     return system, branches, messages
