@@ -113,3 +113,27 @@ def test_every_curve_is_continued_once():
     for s in starts:  # every start lies on a continued branch
         assert covered(s, branches, 0, (0.0, 2e-3))
     assert not covered((0.5, 0.2), branches, 0, (0.0, 2e-3))  # inside, not on, the circle
+
+
+def test_find_starts_on_a_count_change_is_the_hopf_point():
+    """Hayes' f = lam - a - b exp(-lam tau): at a = 0.2 the unstable count (two for b below the
+    Hopf point) changes at b = -w / sin(w tau), w cot(w tau) = a (closed form)."""
+    from ddecont.bifurcation import find_starts, hopf_system
+    from ddecont.characteristic import CharacteristicFunction
+    from ddecont.roots import count_unstable
+    from scipy.optimize import brentq
+
+    tau, a0 = 1.3, 0.2
+    cf = CharacteristicFunction.from_string("lam - a - b*exp(-lam*tau)", ["a", "b", "tau"])
+    system = hopf_system(cf, "a", "b", {"tau": tau})
+    w_cf = brentq(lambda w: w / np.tan(w * tau) - a0, 1e-6, np.pi / tau - 1e-9)
+    b_cf = -w_cf / np.sin(w_cf * tau)
+
+    def count(v):
+        return count_unstable(cf, **v).count
+
+    (s,) = find_starts(system, "b", (-4.0, -0.5), {"a": a0}, indicator=count,
+                       guess=lambda v: {"omega": 1.0}, n=15, count=True)
+    assert s.converged and abs(s.crossing - b_cf) < 1e-9
+    np.testing.assert_allclose([s.values["omega"], s.values["a"], s.values["b"]],
+                               [w_cf, a0, b_cf], atol=1e-10)

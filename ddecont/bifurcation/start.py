@@ -203,7 +203,8 @@ class StartPoint:
 
 
 def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Callable,
-                guess: Callable, *, n: int = 41, refine: bool = True, params=None) -> list:
+                guess: Callable, *, n: int = 41, refine: bool = True, params=None,
+                count: bool = False) -> list:
     """Scan ``line`` over ``span`` at fixed ``at`` and solve the system at each sign change.
 
     Parameters
@@ -220,13 +221,19 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     indicator : callable
         ``indicator(values) -> float`` whose sign changes across the curve;
         ``values`` maps every fixed parameter, ``at`` and ``line`` to floats.
+        With ``count=True`` an integer that changes across the curve (an
+        unstable count; ``None`` where unknown).
     guess : callable
         ``guess(values) -> {name: value}`` for the unknowns not in ``at`` and
         not ``line`` (e.g. ``{"omega": ...}``), at the crossing.
     n : int
         Grid points on the line.
     refine : bool
-        Refine brackets by Brent's method before Newton (else the bracket's lower end).
+        Refine brackets by Brent's method before Newton (else the bracket's lower end);
+        with ``count=True`` by bisection (:func:`locate_count_changes`) to ``1e-10``
+        relative, the crossing being the bracket's midpoint (else the grid bracket's).
+    count : bool
+        ``indicator`` is a count: its changes, not its sign changes, mark the curve.
 
     Returns
     -------
@@ -249,13 +256,10 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     def ind(c):
         v = dict(base)
         v[line] = c
-        return float(indicator(v))
+        k = indicator(v)
+        return (None if k is None else int(k)) if count else float(k)
 
-    grid = np.linspace(lo, hi, n)
-    if refine:
-        crossings = locate_sign_changes(ind, grid)
-    else:
-        crossings = [a for a, _ in scan_sign_changes(ind, grid)]
+    crossings = _line_crossings(ind, np.linspace(lo, hi, n), refine, count)
     out = []
     for c in crossings:
         v = dict(base)
@@ -273,6 +277,16 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         out.append(StartPoint(x, {u: float(vals[u]) for u in system.unknowns}, c, True,
                               "converged"))
     return out
+
+
+def _line_crossings(ind, grid, refine, count) -> list:
+    """Where ``ind`` changes sign (or, ``count``, value) on ``grid`` (see :func:`find_starts`)."""
+    if count:
+        return [0.5 * (a + b) for a, b, _, _ in
+                locate_count_changes(ind, grid, xtol=1e-10 if refine else np.inf)]
+    if refine:
+        return locate_sign_changes(ind, grid)
+    return [a for a, _ in scan_sign_changes(ind, grid)]
 
 
 def covered(x, branches: Sequence, col: int, tol) -> bool:
