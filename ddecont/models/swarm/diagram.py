@@ -20,6 +20,12 @@ codimension-2 points of the rotating curves).  Each finished curve is written to
 Simulation points (the circles and squares of Fig. 1a) come from a results file of
 :func:`ddecont.simulate.run_sweep`: :func:`transition_points` reduces the runs of each
 ``(state, a)`` to the delays where the final state changes.
+
+The pieces live in modules of their own, re-exported here: :mod:`.diagram_views` (pieces,
+envelopes, the bistable band, the zoom window; geometry from
+:mod:`ddecont.bifurcation.envelope`), :mod:`.diagram_result` (:class:`StabilityDiagram`),
+:mod:`.diagram_points` (simulation points) and :mod:`.diagram_runner` (resume records, curves
+in parallel processes).
 """
 
 from __future__ import annotations
