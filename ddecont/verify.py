@@ -9,8 +9,11 @@
   root, at high precision: the multiplicity is the index of the first one
   that is not zero to the working accuracy.
 * :func:`mp_newton` -- Newton's method for a small nonlinear system
-  ``F(x) = 0`` with Jacobian ``J``, in mpmath (used to refine codimension-two
-  points); converged when ``||F|| < 10**(5 - dps)`` (max norm).
+  ``F(x) = 0`` with Jacobian ``J``, in mpmath: the one mpmath Newton of the
+  package (codimension-two points, :mod:`ddecont.bifurcation.codim2`, Taylor
+  coefficients, normal forms); converged when ``||F|| < 10**(5 - dps)`` (max
+  norm), and, with ``xtol``, when the next Newton correction (the error
+  estimate) is below ``xtol`` relative to each coordinate.
 
 Parameters may be given as strings (``"3.243"``) to keep full precision.
 """
@@ -183,17 +186,28 @@ class NewtonResult:
         Max-norm of ``F(x)``.
     iterations : int
     converged : bool
-        ``residual < 10**(5 - dps)``.
+        ``residual < 10**(5 - dps)`` (and, with ``xtol``, every ``errors[j]``
+        below ``xtol * max(|x_j|, floor)``).
     message : str
+    errors : list of mpmath.mpf or None
+        ``|dx_j|`` of the Newton correction ``dx = J(x)^{-1} F(x)`` at the final
+        ``x``: the distance to the root, to first order, for a simple root
+        (only when asked for, ``xtol`` given).
     """
 
-    def __init__(self, x, residual, iterations, converged, message, dps):
+    def __init__(self, x, residual, iterations, converged, message, dps, errors=None):
         self.x = x
         self.residual = residual
         self.iterations = iterations
         self.converged = converged
         self.message = message
         self.dps = dps
+        self.errors = errors
+
+    @property
+    def error_estimate(self):
+        """``max_j errors[j]`` (``None`` when not estimated)."""
+        return None if self.errors is None else max(self.errors)
 
     def __repr__(self):
         xs = ", ".join(mpmath.nstr(v, min(self.dps, 20)) for v in self.x)
@@ -202,7 +216,7 @@ class NewtonResult:
 
 
 def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter: int = 50,
-              tol=None) -> NewtonResult:
+              tol=None, xtol=None, xfloor=None) -> NewtonResult:
     """Newton's method ``x <- x - J(x)^{-1} F(x)`` in mpmath at ``dps`` digits.
 
     Parameters
@@ -215,6 +229,14 @@ def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter:
         Starting point (floats, strings or mpmath numbers).
     tol : optional
         Residual target; default ``10**(5 - dps)``.
+    xtol : optional
+        Accuracy target of the coordinates: once the residual is below ``tol``,
+        one more correction ``dx = J^{-1} F`` is computed (and applied) and the
+        point is converged only if ``|dx_j| <= xtol * max(|x_j|, xfloor)`` for
+        every ``j`` (``errors`` records ``|dx_j|``); otherwise the iteration goes
+        on.  Use it to claim ``D`` significant digits with ``xtol = 10**-D``.
+    xfloor : optional
+        Scale below which a coordinate's accuracy is absolute (default ``1``).
 
     Returns
     -------
@@ -227,15 +249,18 @@ def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter:
         x = mpmath.matrix([mpmath.mpmathify(v) for v in x0])
         n = x.rows
         target = mpmath.mpf(10) ** (5 - dps) if tol is None else mpmath.mpf(tol)
+        xt = None if xtol is None else mpmath.mpf(xtol)
+        floor = mpmath.mpf(1) if xfloor is None else mpmath.mpf(xfloor)
         msg = "iteration limit reached"
         res = mpmath.inf
         it = 0
+        errors = None
         for it in range(maxiter + 1):
             Fx = mpmath.matrix(list(F(list(x))))
             if Fx.rows != n:
                 raise ValueError(f"F returned {Fx.rows} values for {n} unknowns")
             res = mpmath.mnorm(Fx, "inf")
-            if res < target:
+            if res < target and xt is None:
                 msg = ""
                 break
             if it == maxiter:
@@ -246,9 +271,18 @@ def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter:
             except ZeroDivisionError:
                 msg = "singular Jacobian"
                 break
+            if res < target:  # xtol: the correction estimates the distance to the root
+                errors = [abs(v) for v in dx]
+                if all(e <= xt * max(abs(v), floor) for e, v in zip(errors, x)):
+                    x = x - dx
+                    res = mpmath.mnorm(mpmath.matrix(list(F(list(x)))), "inf")
+                    msg = ""
+                    break
             x = x - dx
-        conv = bool(res < target)
-        return NewtonResult([+v for v in x], +res, it, conv, msg, dps)
+        conv = bool(res < target) and (xt is None or msg == "")
+        if xt is not None and not conv and msg == "iteration limit reached" and res < target:
+            msg = "residual below tol but the Newton correction is above xtol"
+        return NewtonResult([+v for v in x], +res, it, conv, msg, dps, errors)
 
 
 def mp_fd_jacobian(F: Callable, exponent: int | None = None) -> Callable:

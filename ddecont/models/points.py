@@ -1,121 +1,175 @@
-"""Codimension-two points of a model's loci refined in mpmath (``mp_newton``).
+"""Codimension-two points of a model's loci refined in mpmath (the engine's systems).
 
-Square systems (``lam = i omega``, real coefficients, ``g`` = ``f`` with the
-neutral roots at 0 divided out):
+The square systems are those of :mod:`ddecont.bifurcation.codim2`, for the
+characteristic function of the loci (``cf_curves``: the repeated factor ``h``
+of ``det = c h^k`` where there is one), ``lam = i omega``, real coefficients,
+``g`` = ``f`` with the neutral roots at 0 divided out:
 
 * ``bogdanov-takens``: unknowns ``(p1, p2)``: ``g(0) = 0``, ``g'(0) = 0``;
 * ``zero-hopf``: ``(omega, p1, p2)``: ``Re f(i w) = 0``, ``Im f(i w)/w = 0``, ``g(0) = 0``;
 * ``double-hopf``: ``(omega1, omega2, p1, p2)``: the Hopf pair for both frequencies;
-* ``turning-point`` (in ``p1``): ``(omega, p1, p2)``: ``Re f = Im f = 0`` and
-  ``det d(Re f, Im f)/d(omega, p2) = 0`` (in ``p2``, a point whose ``parameter``
-  is ``p2``: the determinant with respect to ``(omega, p1)``).
+* ``turning-point`` (in ``p1``): ``(omega, p1, p2)``: the Hopf curve and
+  ``det d(Re f, Im f/w)/d(omega, p2) = 0`` (in ``p2``, a point whose
+  ``parameter`` is ``p2``: the determinant with respect to ``(omega, p1)``).
 
-Jacobians are central differences at the working precision (``dps + 10``
-digits, step ``10**(-(dps + 10)/3)``), so Newton converges to the requested
-accuracy; a point is ``converged`` when ``max|F| < 10**(5 - digits)``.
-Only models with a closed-form equilibrium are refined.
+A model whose equilibrium is not in closed form has its equilibrium
+coordinates (``x_eq``, ...) as unknowns too, with the equations
+``F(x_eq; p) = 0`` (the right-hand side at the equilibrium) appended, so that
+the equilibrium is refined at the same precision as the point.
+
+Precision: the fixed parameters enter at the working precision as decimals
+(``--set k=0.1`` is the decimal 0.1, not the double nearest to it;
+:func:`ddecont.bifurcation.codim2.decimal_values`), Newton runs at
+``digits + 10`` digits, and a point is ``converged`` only when the residual is
+below ``10**-(digits + 5)`` and the next Newton correction is below
+``10**-digits`` relative to every coordinate (absolute ``10**-(digits + 5)``
+for a coordinate below ``1e-5``): the digits claimed.
 """
 
 from __future__ import annotations
 
-import math
+import re
 
 import mpmath
+import sympy as sp
 
-from ..verify import mp_fd_jacobian, mp_newton
+from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, decimal_values,
+                                  double_hopf_system, hopf_curve, mp_str, refine,
+                                  turning_point_system, zero_hopf_system)
 from .parse import ModelError
 
-__all__ = ["refine_points"]
+__all__ = ["refine_points", "equilibrium_equations"]
 
-#: Types with an mpmath defining system below.
+#: Types with an mpmath defining system.
 _REFINED = ("bogdanov-takens", "zero-hopf", "double-hopf", "turning-point")
+_DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
-def _g(cf, lam, vals, order, k):
-    j = k + order
-    return mpmath.diff(lambda z: cf.mp(z, vals), lam, j) / math.factorial(j) if j else \
-        cf.mp(lam, vals)
+def equilibrium_equations(model) -> MpEquations | None:
+    """``F(x_eq; p) = 0`` (the right-hand sides at a constant state) in mpmath, with its
+    sympy gradient, for a model whose equilibrium is solved numerically (else ``None``)."""
+    d = model.derive()
+    if d.equilibrium_kind == "symbolic":
+        return None
+
+    def build():
+        cur, delayed, rhs = model.state_symbols()
+        xs = [sp.Symbol(n) for n in d.equilibrium_names]
+        sub = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
+        eqs = [r.xreplace(sub).xreplace(dict(zip(cur, xs))) for r in rhs]
+        names = list(d.equilibrium_names) + list(model.parameters)
+        syms = xs + [sp.Symbol(p) for p in model.parameters]
+        fn = sp.lambdify(syms, eqs, "mpmath")
+        grads = {n: sp.lambdify(syms, [sp.diff(e, s) for e in eqs], "mpmath")
+                 for n, s in zip(names, syms)}
+        return names, fn, grads
+
+    names, fn, grads = model.memo("mp_equilibrium_equations", build)
+
+    def args(v):
+        return [v[n] for n in names]
+
+    return MpEquations([f"F_{k}(x_eq) = 0" for k in range(len(d.equilibrium_names))],
+                       lambda v: list(fn(*args(v))),
+                       lambda v: {n: list(g(*args(v))) for n, g in grads.items()})
 
 
-def _system(cf, typ, p1, p2, fixed, k0, turning_in=None):
-    def vals(x, names):
-        v = dict(fixed)
-        v.update(zip(names, x))
-        return v
-
+def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None):
+    """``(engine system, unknown names)`` of one special-point type."""
+    names = [p1, p2] + list(eq_names)
     if typ == "bogdanov-takens":
-        names = [p1, p2]
-
-        def F(x):
-            v = vals(x, names)
-            return [mpmath.re(_g(cf, 0, v, 0, k0)), mpmath.re(_g(cf, 0, v, 1, k0))]
+        s = bogdanov_takens_system(cf, names, k0=k0, extra=extra)
     elif typ == "zero-hopf":
-        names = ["omega", p1, p2]
-
-        def F(x):
-            v = vals(x[1:], names[1:])
-            f = cf.mp(1j * x[0], v)
-            return [mpmath.re(f), mpmath.im(f) / x[0], mpmath.re(_g(cf, 0, v, 0, k0))]
+        s = zero_hopf_system(cf, names, k0=k0, extra=extra)
     elif typ == "double-hopf":
-        names = ["omega1", "omega2", p1, p2]
-
-        def F(x):
-            v = vals(x[2:], names[2:])
-            f1, f2 = cf.mp(1j * x[0], v), cf.mp(1j * x[1], v)
-            return [mpmath.re(f1), mpmath.im(f1) / x[0], mpmath.re(f2), mpmath.im(f2) / x[1]]
+        s = double_hopf_system(cf, names, extra=extra)
     elif typ == "turning-point":
-        names = ["omega", p1, p2]
-
-        def F(x):
-            v = vals(x[1:], names[1:])
-            lam = 1j * x[0]
-            f = cf.mp(lam, v)
-            fw = 1j * cf.mp_dlam(lam, v)
-            fp = cf.mp_dparam(p1 if turning_in == p2 else p2, lam, v)
-            det = mpmath.re(fw) * mpmath.im(fp) - mpmath.im(fw) * mpmath.re(fp)
-            return [mpmath.re(f), mpmath.im(f) / x[0], det]
+        s = turning_point_system(hopf_curve(cf, names, extra=extra),
+                                 p2 if turning_in == p2 else p1)
     else:
         raise ModelError(f"unknown special point type {typ!r}")
-    return names, F
+    return s, list(s.unknowns)
 
 
+def _exact_strings(exact) -> dict:
+    """Decimal strings of parameters as typed (``--set``): only plain decimal literals."""
+    out = {}
+    for k, v in dict(exact or {}).items():
+        text = str(v).strip()
+        if not _DECIMAL.match(text):
+            raise ModelError(f"parameter {k!r}: {v!r} is not a decimal number")
+        out[k] = text
+    return out
 
 
-def refine_points(model, curve, digits: int = 30) -> list:
+def _point_values(sp_, d, curve, eq_names) -> dict:
+    """Float values of the characteristic function's parameters at the located point; the
+    equilibrium coordinates from the point's record (its own branch), else solved there."""
+    vals = {**curve.fixed, curve.p1: sp_[curve.p1], curve.p2: sp_[curve.p2]}
+    if all(n in sp_ for n in eq_names):
+        return {**d.parameter_values(vals), **{n: sp_[n] for n in eq_names}}
+    return d.point(vals)
+
+
+def refine_points(model, curve, digits: int = 30, exact=None) -> list:
     """Refine ``curve.special_points`` (a :class:`ModelCurve`) to ``digits`` digits.
 
-    Returns a list of dicts: ``type``, the unknowns as decimal strings,
-    ``residual`` (string), ``converged`` (bool), ``digits``.
+    Parameters
+    ----------
+    model : DDEModel
+    curve : ModelCurve
+        ``p1``, ``p2``, ``fixed`` (the other parameters) and ``special_points``.
+    digits : int
+        Significant digits claimed (15 to 1000).
+    exact : mapping, optional
+        ``{parameter: decimal string}`` of fixed parameters as typed; they
+        override ``curve.fixed`` at full precision.
+
+    Returns
+    -------
+    list of dict
+        ``type``, the unknowns as decimal strings (equilibrium coordinates
+        included for a model solved numerically), ``residual`` (string),
+        ``converged`` (bool), ``digits``, ``error_estimate`` (string) and a
+        ``message`` when not converged.
     """
     if int(digits) != digits or not 15 <= digits <= 1000:
         raise ModelError(f"--digits must be an integer in [15, 1000], got {digits!r}")
+    digits = int(digits)
     d = model.derive()
-    if d.equilibrium_kind != "symbolic":
-        raise ModelError("points: refinement needs a closed-form equilibrium "
-                         "(give 'equilibrium' as expressions in the parameters)")
-    cf = d.cf
-    fixed = {k: mpmath.mpf(repr(v)) for k, v in curve.fixed.items()}
+    cf = d.cf_curves
+    extra = equilibrium_equations(model)
+    eq_names = list(d.equilibrium_names) if extra is not None else []
+    texts = _exact_strings(exact)
     out = []
-    with mpmath.workdps(digits + 10):
-        for sp_ in curve.special_points:
-            if sp_["type"] not in _REFINED:  # e.g. a cusp of a fold curve: reported as located
-                out.append({"type": sp_["type"], "converged": False, "digits": int(digits),
-                            "residual": repr(float(sp_.get("residual", float("nan")))),
-                            "message": "no mpmath system for this type; double precision",
-                            curve.p1: repr(float(sp_[curve.p1])),
-                            curve.p2: repr(float(sp_[curve.p2]))})
-                continue
-            k0 = sum(m for z, m in cf.neutral({**d.point(), **curve.fixed,
-                                               curve.p1: sp_[curve.p1],
-                                               curve.p2: sp_[curve.p2]}) if abs(z) < 1e-12)
-            names, F = _system(cf, sp_["type"], curve.p1, curve.p2, fixed, k0,
-                               sp_.get("parameter"))
-            x0 = [sp_[n] for n in names]
-            res = mp_newton(F, mp_fd_jacobian(F), x0, digits, maxiter=30)
-            rec = {"type": sp_["type"], "converged": res.converged, "digits": int(digits),
-                   "residual": mpmath.nstr(res.residual, 5)}
-            for n, v in zip(names, res.x):
-                rec[n] = mpmath.nstr(abs(v) if n.startswith("omega") else v, int(digits),
-                                     strip_zeros=False)
-            out.append(rec)
+    for sp_ in curve.special_points:
+        if sp_["type"] not in _REFINED:  # e.g. a cusp of a fold curve: reported as located
+            out.append({"type": sp_["type"], "converged": False, "digits": digits,
+                        "residual": repr(float(sp_.get("residual", float("nan")))),
+                        "message": "no mpmath system for this type; double precision",
+                        curve.p1: repr(float(sp_[curve.p1])),
+                        curve.p2: repr(float(sp_[curve.p2]))})
+            continue
+        out.append(_refine_one(d, cf, curve, sp_, digits, extra, eq_names, texts))
     return out
+
+
+def _refine_one(d, cf, curve, sp_, digits, extra, eq_names, texts):
+    point = _point_values(sp_, d, curve, eq_names)
+    k0 = sum(m for z, m in cf.neutral(point) if abs(z) < 1e-12)
+    system, names = _system(cf, sp_["type"], curve.p1, curve.p2, k0, extra, eq_names,
+                            sp_.get("parameter"))
+    x0 = [sp_[n] if n in sp_ else point[n] for n in names]
+    with mpmath.workdps(digits + 20):
+        fixed = decimal_values({k: v for k, v in curve.fixed.items() if k not in names},
+                               {k: v for k, v in texts.items() if k not in names})
+        r = refine(system, x0, fixed, digits, check_digits=True, maxiter=30)
+        rec = {"type": sp_["type"], "converged": r.converged, "digits": digits,
+               "residual": mpmath.nstr(r.newton.residual, 5)}
+        for n, v in zip(names, r.x):
+            rec[n] = mp_str(abs(v) if n.startswith("omega") else v, digits)
+        est = r.newton.error_estimate
+        rec["error_estimate"] = "nan" if est is None else mpmath.nstr(est, 5)
+        if not r.converged:
+            rec["message"] = r.newton.message or "not converged to the digits claimed"
+    return rec
