@@ -33,20 +33,20 @@ for the first harmonic (Eq. 6), ``omega`` in the co-rotating frame.
 
 from __future__ import annotations
 
-import json
-import math
 import time
 
 import mpmath
 import numpy as np
 
 from ..._validation import check_params
-from ...errors import DdecontError
-from ...verify import mp_newton
+from ...bifurcation.axis_check import compare_axis_roots, count_second_opinion
+from ...bifurcation.codim2 import dedupe, refine
+from ...bifurcation.sides import curve_normal, side_counts
 from . import special_roots as sr
 from . import special_systems as ss
 from .characteristic import ring_first_harmonic, rotating_homogeneous, rotating_nonhomogeneous
 from .diagram import DEFAULT_RANGE
+from .special_result import SpecialPoints
 
 __all__ = ["SpecialPoints", "special_points", "LOCUS_CONDITION"]
 
@@ -58,77 +58,38 @@ _ORDER = ("c0", "c3", "hopf", "disc", "c2")
 OFFSET = 1e-5
 
 
-class SpecialPoints:
-    """Verified special points of the swarm's diagram.
-
-    Attributes
-    ----------
-    points : list of dict
-        ``{"type", "curve", "curves", "a", "tau", ..., "residual", "verified",
-        "reasons", "axis_roots", "unstable_sides", ...}``; coordinates as
-        decimal strings of ``digits`` significant digits.
-    params : dict
-        ``m, alpha, beta, a_min, a_max, tau_max, branch``.
-    digits : int
-    info : dict
-        Timings and messages of the curve computations.
-    """
-
-    def __init__(self, points, params, digits, info=None):
-        self.points = list(points)
-        self.params = dict(params)
-        self.digits = int(digits)
-        self.info = dict(info or {})
-
-    def __len__(self):
-        return len(self.points)
-
-    def __iter__(self):
-        return iter(self.points)
-
-    def of_type(self, kind: str) -> list:
-        """The points of one ``type``."""
-        return [p for p in self.points if p["type"] == kind]
-
-    @property
-    def all_verified(self) -> bool:
-        return all(p["verified"] for p in self.points)
-
-    def to_dict(self) -> dict:
-        from ..._json import to_jsonable
-        return to_jsonable({"points": self.points, "params": self.params, "digits": self.digits,
-                            "info": self.info})
-
-    def to_json(self, **kw) -> str:
-        return json.dumps(self.to_dict(), **kw)
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SpecialPoints":
-        return cls(d["points"], d["params"], d["digits"], d.get("info"))
-
-    @classmethod
-    def from_json(cls, text: str) -> "SpecialPoints":
-        return cls.from_dict(json.loads(text))
-
-    def __repr__(self):
-        items = ", ".join(f"{p['type']}@a={p['a'][:10]}" + ("" if p["verified"] else "(unverified)")
-                          for p in self.points)
-        return f"SpecialPoints({len(self.points)} points, digits={self.digits}: [{items}])"
-
-
 # ------------------------------------------------------------------------------ candidates
-def _rotating_spec(kind, s):
-    """``(spec, type)`` of a special point reported on a rotating locus, or None."""
+def _vanishing_condition(h, s, p):
+    """The condition other than ``h`` that vanishes at the reported point ``s``: the
+    smallest distance estimate ``|c| / |grad c|`` among :data:`_ORDER`, if below
+    ``1e-6 max(1, a)`` (else None).  Evaluated, not read from the point's text."""
+    x = [mpmath.mpf(s[k]) for k in ("a", "tau", "Omega")]
+    par = (mpmath.mpf(p["m"]), mpmath.mpf(p["alpha"]))
+    best, dist = None, mpmath.inf
+    for c in _ORDER:
+        if c == h:
+            continue
+        g = mpmath.norm(ss.rotating_grad(c, x, par))
+        v, = ss.rotating_eval((c,), x, par)
+        e = abs(v) / g if g else mpmath.inf
+        if e < dist:
+            best, dist = c, e
+    return best if dist < 1e-6 * max(1.0, abs(s["a"])) else None
+
+
+def _rotating_spec(kind, s, p):
+    """``(spec, type)`` of a special point reported on a rotating locus, or None.
+
+    The second condition of a zero-Hopf or type-change point is the locus it
+    meets (``with``, a curve kind), else the condition that vanishes there."""
     h = LOCUS_CONDITION[kind]
     if s["type"] == "turning-point":
         return ("turning", h), "turning-point"
-    other = None
-    if s["type"] == "zero-hopf":
-        other = LOCUS_CONDITION.get(s.get("with"))
-    elif s["type"] == "type-change":
-        cond = s.get("condition", "")
-        other = ("disc" if "c2^2" in cond else "c2" if "c2 = 0" in cond
-                 else "hopf" if "kappa" in cond else "c3" if "c3" in cond else None)
+    if s["type"] not in ("zero-hopf", "type-change"):
+        return None
+    other = LOCUS_CONDITION.get(s.get("with"))
+    if other is None and s["type"] == "type-change":
+        other = _vanishing_condition(h, s, p)
     if other is None or other == h:
         return None
     pair = tuple(sorted((h, other), key=_ORDER.index))
@@ -144,7 +105,7 @@ def _rotating_candidates(p, progress):
         if c.message:
             msgs.append(c.message)
         for s in c.special_points:
-            got = _rotating_spec(kind, s)
+            got = _rotating_spec(kind, s, p)
             if got is None:
                 msgs.append(f"{kind}: special point {s['type']} at a={s['a']:.6g} has no "
                             f"defining system here; skipped")
@@ -207,15 +168,14 @@ def _mp_params(cand, p):
 
 
 def _solve(cand, p, digits):
-    """Newton at ``digits + 10``; returns ``(x_full, x_rounded, newton, residual)``."""
+    """The engine's :func:`~ddecont.bifurcation.codim2.refine` (Newton at ``digits + 10``,
+    rounded to ``digits``); returns ``(system, newton, x_rounded, residual)``."""
     system = _system(cand["spec"])
     with mpmath.workdps(digits + 20):
         par = _mp_params(cand, p)
-        nr = mp_newton(lambda x: system.F(x, par), lambda x: system.J(x, par), cand["guess"],
-                       dps=digits + 10)
-        xr = [mpmath.mpf(mpmath.nstr(v, digits)) for v in nr.x]
-        res = max(abs(v) for v in system.F(xr, par))
-    return system, nr, xr, res
+        r = refine(system, cand["guess"], par if cand["state"] == "rotating"
+                   else ss.ring_params(par), digits)
+    return system, r.newton, r.rounded, r.residual
 
 
 def _expected_rotating(spec, x, par, tol):
@@ -224,7 +184,8 @@ def _expected_rotating(spec, x, par, tol):
     c4, c2, c1, c0, kap = ss.rotating_eval(("c4", "c2", "c1", "c0", "kappa"), x, par)
     roots = []
     if "c3" in conds:  # c3 = c1 = 0: m^2 lam^4 + c2 lam^2 + c0, lam = i w, W = w^2
-        Ws = sr.cluster_roots(mpmath.polyroots([c4, -c2, c0], extraprec=200), tol)
+        sq = mpmath.sqrt(mpmath.mpc(c2 ** 2 - 4 * c4 * c0))  # closed form: a double root
+        Ws = sr.cluster_roots([(c2 + sq) / (2 * c4), (c2 - sq) / (2 * c4)], tol)  # at 1:1 too
         for W, k in Ws:
             if abs(mpmath.im(W)) < tol and mpmath.re(W) > -tol:
                 if abs(W) < tol:
@@ -241,101 +202,31 @@ def _expected_rotating(spec, x, par, tol):
     return roots
 
 
-def _compare(found, expected, tol):
-    """Reasons why the found axis roots differ from the expected ones (empty when they agree)."""
-    reasons, used = [], set()
-    for lam, k in expected:
-        hit = [i for i, e in enumerate(found)
-               if abs(mpmath.mpc(mpmath.mpf(e["re"]), mpmath.mpf(e["im"])) - lam) < tol]
-        if not hit:
-            reasons.append(f"expected root {mpmath.nstr(lam, 8)} (x{k}) not found on the axis")
-            continue
-        used.update(hit)
-        if found[hit[0]]["multiplicity"] != k:
-            reasons.append(f"root {mpmath.nstr(lam, 8)}: multiplicity "
-                           f"{found[hit[0]]['multiplicity']}, expected {k}")
-    extra = [e for i, e in enumerate(found) if i not in used and not e["neutral"]]
-    for e in extra:
-        reasons.append(f"unexpected root on the axis: {e['re'][:10]} + {e['im'][:12]} i")
-    return reasons
-
-
-def _second_opinion(cf, kw, found):
-    """count_unstable (double precision) at the point: its on-axis roots vs the mpmath ones."""
-    from ...roots import count_unstable
-    try:
-        r = count_unstable(cf, **kw)
-    except (DdecontError, ValueError) as exc:
-        return {"family": cf.name, "method": "count_unstable", "agrees": None,
-                "message": str(exc).splitlines()[0]}
-    key = lambda z: (z.imag, z.real)  # noqa: E731
-    mine = sorted((complex(float(e["re"]), float(e["im"])) for e in found if not e["neutral"]
-                   for _ in range(e["multiplicity"])), key=key)
-    theirs = sorted((z for z, k in r.on_axis for _ in range(k)), key=key)
-    agrees = len(mine) == len(theirs) and all(abs(u - v) < 1e-6 * max(1, abs(u))
-                                              for u, v in zip(mine, theirs))
-    return {"family": cf.name, "method": "count_unstable", "unstable": r.count,
-            "on_axis": [[z.real, z.imag, k] for z, k in r.on_axis], "agrees": bool(agrees)}
-
-
-def _unit(v):
-    n = math.hypot(*v)
-    return (v[0] / n, v[1] / n) if n > 0 else (0.0, 0.0)
-
-
-def _orient(n):
-    """Normal oriented towards larger tau (towards larger a where it is horizontal)."""
-    if abs(n[1]) > 1e-8 and n[1] < 0 or abs(n[1]) <= 1e-8 and n[0] < 0:
-        return (-n[0], -n[1])
-    return n
-
-
-def _sides(normals, a0, count):
-    """Counts at offsets ``v`` with ``n_k . v = +-r`` for every curve ``k`` through the point.
-
-    One curve: ``x0 +- r n``; two curves: the four quadrants, each offset at
-    distance ``r`` from both tangent lines (``r = OFFSET max(1, |a0|)``).
-    """
-    r = OFFSET * max(1.0, abs(a0))
-    names = list(normals)
-    out = []
-    signs = [(1,), (-1,)] if len(names) == 1 else [(1, 1), (1, -1), (-1, 1), (-1, -1)]
-    for sg in signs:
-        if len(names) == 1:
-            v = (sg[0] * r * normals[names[0]][0], sg[0] * r * normals[names[0]][1])
-        else:
-            v = np.linalg.solve(np.array([normals[nm] for nm in names]), r * np.array(sg, float))
-        res = count(float(v[0]), float(v[1]))
-        out.append({"side": {nm: ("+" if s > 0 else "-") for s, nm in zip(sg, names)},
-                    "da": float(v[0]), "dtau": float(v[1]),
-                    "unstable": None if res is None else res["unstable"]})
-    return out
-
-
 def _rotating_sides(cand, x, par, digits, branch):
     normals = {}
     for h in cand["spec"][1:]:
         if h in _CURVE_OF:
-            ta, tt = (float(t) for t in ss.rotating_tangent(h, x, par))
-            normals[_CURVE_OF[h]] = _orient(_unit((-tt, ta)))
-    a0 = float(x[0])
+            normals[_CURVE_OF[h]] = curve_normal(*(float(t) for t in ss.rotating_tangent(h, x, par)))
 
     def count(da, dt):
         return sr.rotating_count(x[0] + da, x[1] + dt, x[2], par, digits, branch)
-    return normals, _sides(normals, a0, count)
+    return normals, side_counts(normals, OFFSET * max(1.0, abs(float(x[0]))), count,
+                                ("da", "dtau"))
 
 
 def _ring_sides(cand, x, par):
     a, tau = x[0], x[1]
     normals = {}
+    fam = cand.get("families", [])
     for j, w in enumerate(x[2:]):
-        ta, tt = (float(t) for t in ss.ring_tangent(ring_first_harmonic(), w, a, tau, par))
-        fam = cand.get("families", [j])
-        normals[f"ring-hopf family {fam[j] if j < len(fam) else j}"] = _orient(_unit((-tt, ta)))
+        t = ss.ring_tangent(ring_first_harmonic(), w, a, tau, par)
+        normals[f"ring-hopf family {fam[j] if j < len(fam) else j}"] = curve_normal(
+            *(float(v) for v in t))
 
     def count(da, dt):
         return sr.ring_count(float(a) + da, float(tau) + dt, par)
-    return normals, _sides(normals, float(a), count)
+    return normals, side_counts(normals, OFFSET * max(1.0, abs(float(a))), count,
+                                ("da", "dtau"))
 
 
 def _refine(cand, p, digits):
@@ -383,8 +274,8 @@ def _refine_at(cand, p, digits):
             expected = _expected_rotating(cand["spec"], x, par, tol)
             kw = {"a": float(x[0]), "tau": float(x[1]), "Omega": float(x[2]), "m": p["m"],
                   "alpha": p["alpha"], "beta": p["beta"]}
-            checks = [_second_opinion(rotating_nonhomogeneous(), kw, axis),
-                      _second_opinion(rotating_homogeneous(), kw, [])]
+            checks = [count_second_opinion(rotating_nonhomogeneous(), kw, axis),
+                      count_second_opinion(rotating_homogeneous(), kw, [])]
             normals, sides = _rotating_sides(cand, x, par, digits, p["branch"])
             pt["zero_root_multiplicity"] = sum(
                 e["multiplicity"] for e in axis
@@ -404,11 +295,11 @@ def _refine_at(cand, p, digits):
             expected = [(mpmath.mpc(0, w), 1) for w in x[2:]]
             kw = {"a": float(a), "tau": float(tau), "m": p["m"], "alpha": p["alpha"],
                   "beta": p["beta"]}
-            checks = [_second_opinion(ring_first_harmonic(), kw, axis)]
+            checks = [count_second_opinion(ring_first_harmonic(), kw, axis)]
             normals, sides = _ring_sides(cand, x, par)
     if not ok:
         reasons.append("cluster sizes and Taylor multiplicities of the axis roots disagree")
-    reasons += _compare(axis, expected, tol)
+    reasons += compare_axis_roots(axis, expected, tol)
     for c in checks:
         if c.get("agrees") is False:
             reasons.append(f"count_unstable ({c['family']}) sees other roots on the axis")
@@ -434,24 +325,17 @@ def _merge(cands, tol=1e-6):
     return out
 
 
+def _join(kept, q):
+    kept["reported_on"] = sorted(set(kept["reported_on"] + q["reported_on"]))
+    if q.get("on_envelope"):
+        kept["on_envelope"] = True
+        kept["families"] = q.get("families", kept.get("families"))
+
+
 def _dedupe(points, digits):
-    """Drop refined points that coincide (same type, a, tau to ``digits - 5`` digits)."""
-    out = []
-    with mpmath.workdps(digits + 10):
-        tol = mpmath.mpf(10) ** (5 - digits)
-        for q in points:
-            dup = next((o for o in out if o["type"] == q["type"] and o["state"] == q["state"]
-                        and all(abs(mpmath.mpf(o[k]) - mpmath.mpf(q[k]))
-                                < tol * max(1, abs(mpmath.mpf(q[k]))) for k in ("a", "tau"))),
-                       None)
-            if dup is None:
-                out.append(q)
-                continue
-            dup["reported_on"] = sorted(set(dup["reported_on"] + q["reported_on"]))
-            if q.get("on_envelope"):
-                dup["on_envelope"] = True
-                dup["families"] = q.get("families", dup.get("families"))
-    return out
+    """Drop refined points that coincide (same type and state, a, tau to ``digits - 5`` digits)."""
+    return dedupe(points, digits, ("a", "tau"), lambda o, q: o["type"] == q["type"]
+                  and o["state"] == q["state"], _join)
 
 
 def special_points(m=1.0, alpha=1.0, beta=1.0, a_min=DEFAULT_RANGE["a_min"],

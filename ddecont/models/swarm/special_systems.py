@@ -23,28 +23,35 @@ turning point          ``{Re f(i w), Im f(i w), det d(Re f, Im f)/d(w, tau) = 0}
                         ``(a, tau, w)``
 =====================  ====================================================================
 
-The ring's Jacobians use the generated ``df/dlam`` and ``df/dp``; the
-turning-point determinant is differentiated by central differences at twice
-the working precision (Newton only needs an approximate Jacobian; the
-residual is exact).
+The systems are the engine's (:mod:`ddecont.bifurcation.codim2`): the
+rotating turning point is :func:`~ddecont.bifurcation.codim2.turning_point_system`
+of the locus with its determinant and gradient from sympy; the ring's are
+:func:`~ddecont.bifurcation.codim2.double_hopf_system` and the turning point of
+:func:`~ddecont.bifurcation.codim2.hopf_curve` for the first harmonic (complex
+coefficients), with the analytic ``df/dlam``, ``df/dp`` and the determinant's
+gradient by central differences at twice the working precision.  This module
+holds only the swarm's configuration: which expressions, which unknowns.
+Ring systems take ``params = {"m", "alpha", "beta"}`` (:func:`ring_params`).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
 
-import mpmath
 import sympy as sp
 
+from ...bifurcation.codim2 import MpSystem, double_hopf_system, hopf_curve, turning_point_system
 from . import conditions as cond
 from . import derivation as d
 
 __all__ = ["MpSystem", "ROTATING_EXPRS", "rotating_expressions", "rotating_eval",
-           "rotating_turning_system", "rotating_crossing_system", "rotating_tangent",
-           "ring_double_hopf_system", "ring_turning_system", "ring_f", "ring_tangent"]
+           "rotating_grad", "rotating_turning_system", "rotating_crossing_system",
+           "rotating_tangent",
+           "ring_double_hopf_system", "ring_turning_system", "ring_tangent", "ring_params"]
 
 ROT_VARS = (d.a, d.tau, d.Omega)
 ROT_ARGS = (d.a, d.tau, d.Omega, d.m, d.alpha)
+ROT_VARS_NAMES = ("a", "tau", "Omega")
 
 #: Names of the rotating-state expressions and what they are.
 ROTATING_EXPRS = {
@@ -59,29 +66,6 @@ ROTATING_EXPRS = {
 #: How each condition reads in a report.
 CONDITION_TEXT = {"eq8": "Eq. 8", "c0": "c0 = 0", "c3": "c3 = 0", "c2": "c2 = 0",
                   "hopf": "m^2 kappa^2 - c2 kappa + c0 = 0", "disc": "c2^2 - 4 m^2 c0 = 0"}
-
-
-class MpSystem:
-    """A square system ``F(x) = 0`` with Jacobian ``J``, both evaluated in mpmath.
-
-    Attributes
-    ----------
-    unknowns : tuple of str
-    equations : tuple of str
-        What each component of ``F`` is.
-    F, J : callable
-        ``F(x, params) -> list``, ``J(x, params) -> list of lists`` (``x`` a
-        sequence of mpmath numbers in the order of ``unknowns``).
-    """
-
-    def __init__(self, unknowns, equations, F, J):
-        self.unknowns = tuple(unknowns)
-        self.equations = tuple(equations)
-        self.F = F
-        self.J = J
-
-    def __repr__(self):
-        return f"MpSystem(unknowns={self.unknowns}, equations={self.equations})"
 
 
 @lru_cache(maxsize=None)
@@ -117,22 +101,30 @@ def rotating_eval(names, x, params) -> list:
     return list(_mp_fn(("value",) + tuple(names))(*x, *params))
 
 
-def _grad(name, x, params):
+def rotating_grad(name, x, params) -> list:
+    """Gradient ``d/d(a, tau, Omega)`` of the named rotating expression."""
     return list(_mp_fn(("grad", name))(*x, *params))
+
+
+def _rotating_locus(h: str) -> MpSystem:
+    """The curve ``{Eq. 8, h = 0}`` in ``(a, tau, Omega)``."""
+    def F(x, p):
+        return rotating_eval(("eq8", h), x, p)
+
+    def J(x, p):
+        return [rotating_grad("eq8", x, p), rotating_grad(h, x, p)]
+
+    return MpSystem(ROT_VARS_NAMES, (CONDITION_TEXT["eq8"], CONDITION_TEXT[h]), F, J)
 
 
 def rotating_turning_system(h: str) -> MpSystem:
     """Turning point (in ``a``) of the locus ``{Eq. 8, h = 0}``."""
-    def F(x, p):
-        g, hv = rotating_eval(("eq8", h), x, p)
-        return [g, hv, _mp_fn(("det", h))(*x, *p)[0]]
+    def det(x, p):
+        v = _mp_fn(("det", h))(*x, *p)
+        return v[0], list(v[1:])
 
-    def J(x, p):
-        return [_grad("eq8", x, p), _grad(h, x, p), list(_mp_fn(("det", h))(*x, *p)[1:])]
-
-    return MpSystem(("a", "tau", "Omega"),
-                    (CONDITION_TEXT["eq8"], CONDITION_TEXT[h],
-                     f"det d(Eq. 8, {h})/d(tau, Omega) = 0"), F, J)
+    return turning_point_system(_rotating_locus(h), "a", det,
+                                f"det d(Eq. 8, {h})/d(tau, Omega) = 0")
 
 
 def rotating_crossing_system(h1: str, h2: str) -> MpSystem:
@@ -141,7 +133,7 @@ def rotating_crossing_system(h1: str, h2: str) -> MpSystem:
         return rotating_eval(("eq8", h1, h2), x, p)
 
     def J(x, p):
-        return [_grad("eq8", x, p), _grad(h1, x, p), _grad(h2, x, p)]
+        return [rotating_grad("eq8", x, p), rotating_grad(h1, x, p), rotating_grad(h2, x, p)]
 
     return MpSystem(("a", "tau", "Omega"),
                     (CONDITION_TEXT["eq8"], CONDITION_TEXT[h1], CONDITION_TEXT[h2]), F, J)
@@ -149,79 +141,36 @@ def rotating_crossing_system(h1: str, h2: str) -> MpSystem:
 
 def rotating_tangent(h: str, x, params):
     """``(t_a, t_tau)``: the ``(a, tau)`` part of the tangent of ``{Eq. 8, h}`` (cross product)."""
-    g1, g2 = _grad("eq8", x, params), _grad(h, x, params)
-    return (g1[1] * g2[2] - g1[2] * g2[1], g1[2] * g2[0] - g1[0] * g2[2])
+    return tuple(_rotating_locus(h).tangent(x, params)[:2])
 
 
 # ---------------------------------------------------------------------------------- ring
-def ring_f(cf, w, a, tau, p):
-    """``(f, df/dw, df/da, df/dtau)`` at ``lam = i w`` (``p = (m, alpha, beta)``)."""
-    kw = {"a": a, "tau": tau, "m": p[0], "alpha": p[1], "beta": p[2]}
-    lam = mpmath.mpc(0, w)
-    return (cf.mp(lam, **kw), 1j * cf.mp_dlam(lam, **kw), cf.mp_dparam("a", lam, **kw),
-            cf.mp_dparam("tau", lam, **kw))
+RING_ORDER = ("a", "tau", "omega")
+
+
+def ring_params(p) -> dict:
+    """``{"m", "alpha", "beta"}`` from ``p = (m, alpha, beta)``."""
+    return {"m": p[0], "alpha": p[1], "beta": p[2]}
 
 
 def ring_double_hopf_system(cf) -> MpSystem:
     """``f(i w1) = f(i w2) = 0`` in ``(a, tau, w1, w2)`` (4 real equations)."""
-    def F(x, p):
-        a, tau, w1, w2 = x
-        f1, f2 = cf.mp(mpmath.mpc(0, w1), **_kw(a, tau, p)), cf.mp(mpmath.mpc(0, w2), **_kw(a, tau, p))
-        return [f1.real, f1.imag, f2.real, f2.imag]
-
-    def J(x, p):
-        a, tau, w1, w2 = x
-        r1, r2 = ring_f(cf, w1, a, tau, p), ring_f(cf, w2, a, tau, p)
-        rows = []
-        for (f, fw, fa, ft), k in ((r1, 0), (r2, 1)):
-            dw = [fw if j == k else 0 for j in (0, 1)]
-            for part in (lambda z: mpmath.re(z), lambda z: mpmath.im(z)):
-                rows.append([part(fa), part(ft)] + [part(v) for v in dw])
-        return rows
-
-    return MpSystem(("a", "tau", "omega1", "omega2"),
-                    ("Re f(i w1) = 0", "Im f(i w1) = 0", "Re f(i w2) = 0", "Im f(i w2) = 0"), F, J)
+    return double_hopf_system(cf, ("a", "tau"), real=False,
+                              order=("a", "tau", "omega1", "omega2"))
 
 
-def _kw(a, tau, p):
-    return {"a": a, "tau": tau, "m": p[0], "alpha": p[1], "beta": p[2]}
-
-
-def _ring_det(cf, x, p):
-    a, tau, w = x
-    _, fw, _, ft = ring_f(cf, w, a, tau, p)
-    return mpmath.im(mpmath.conj(fw) * ft)  # Re f_w Im f_tau - Re f_tau Im f_w
+def _ring_hopf_curve(cf) -> MpSystem:
+    return hopf_curve(cf, ("a", "tau"), real=False, order=RING_ORDER,
+                      labels=("Re f(i w) = 0", "Im f(i w) = 0"))
 
 
 def ring_turning_system(cf) -> MpSystem:
     """Turning point (in ``a``) of a ring Hopf curve: unknowns ``(a, tau, omega)``."""
-    def F(x, p):
-        a, tau, w = x
-        f = cf.mp(mpmath.mpc(0, w), **_kw(a, tau, p))
-        return [f.real, f.imag, _ring_det(cf, x, p)]
-
-    def J(x, p):
-        a, tau, w = x
-        f, fw, fa, ft = ring_f(cf, w, a, tau, p)
-        row3 = []
-        with mpmath.extradps(mpmath.mp.dps):
-            h = mpmath.mpf(10) ** (-(mpmath.mp.dps // 2))
-            for k in range(3):
-                xp = list(x)
-                xm = list(x)
-                xp[k] += h
-                xm[k] -= h
-                row3.append((_ring_det(cf, xp, p) - _ring_det(cf, xm, p)) / (2 * h))
-        return [[fa.real, ft.real, fw.real], [fa.imag, ft.imag, fw.imag], row3]
-
-    return MpSystem(("a", "tau", "omega"), ("Re f(i w) = 0", "Im f(i w) = 0",
-                                             "det d(Re f, Im f)/d(w, tau) = 0"), F, J)
+    return turning_point_system(_ring_hopf_curve(cf), "a",
+                                label="det d(Re f, Im f)/d(w, tau) = 0")
 
 
 def ring_tangent(cf, w, a, tau, p):
-    """``(t_a, t_tau)`` of the ring Hopf curve ``{Re f, Im f} = 0`` in ``(w, a, tau)``."""
-    _, fw, fa, ft = ring_f(cf, w, a, tau, p)
-    gr = (fw.real, fa.real, ft.real)
-    gi = (fw.imag, fa.imag, ft.imag)
-    # cross product gr x gi, components (a, tau)
-    return (gr[2] * gi[0] - gr[0] * gi[2], gr[0] * gi[1] - gr[1] * gi[0])
+    """``(t_a, t_tau)`` of the ring Hopf curve ``{Re f, Im f} = 0`` in ``(a, tau, w)``
+    (``p = (m, alpha, beta)``)."""
+    return tuple(_ring_hopf_curve(cf).tangent([a, tau, w], ring_params(p))[:2])
