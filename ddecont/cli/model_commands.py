@@ -190,7 +190,8 @@ def run_points_model(args) -> int:
     """Codimension-two points on the locus, refined in mpmath to ``--digits``."""
     from ..models.points import refine_points
     model, curve = _curve(args)
-    pts = refine_points(model, curve, args.digits)
+    exact = dict(item.split("=", 1) for item in args.set or [])  # --set as typed: full precision
+    pts = refine_points(model, curve, args.digits, {k.strip(): v for k, v in exact.items()})
     if args.json:
         emit_json({"kind": curve.kind, "free": [curve.p1, curve.p2], "fixed": curve.fixed,
                    "digits": args.digits, "points": pts})
