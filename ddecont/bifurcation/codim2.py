@@ -47,7 +47,7 @@ from ..verify import mp_fd_jacobian, mp_newton
 
 __all__ = ["MpSystem", "MpEquations", "hopf_curve", "turning_point_system",
            "double_hopf_system", "zero_hopf_system", "bogdanov_takens_system", "Refined",
-           "refine", "dedupe", "mp_str"]
+           "refine", "dedupe", "mp_str", "decimal_values", "deflated_taylor"]
 
 
 def mp_str(x, digits: int) -> str:

@@ -6,23 +6,20 @@
 region, plus the crossings and turning points of every ring Hopf family there,
 and for each one
 
-1. solves its defining system (:mod:`.special_systems`) by Newton's method in
-   mpmath (:func:`ddecont.verify.mp_newton`) at ``digits + 10`` digits and
-   rounds the result to ``digits`` significant digits;
-2. evaluates the residual of the defining system at the rounded values (at
-   ``digits + 20`` digits): it must be below ``10**(5 - digits)``;
-3. lists the roots on the imaginary axis (:mod:`.special_roots`: all roots of
-   the quartic, or all candidates ``|P(i w)| = |Q(i w)|`` of the ring) with
-   multiplicities confirmed by high-precision Taylor coefficients, and checks
-   them against what the defining conditions imply (e.g. a zero-Hopf point
+1. solves its defining system (:mod:`.special_systems`, the engine's
+   :mod:`ddecont.bifurcation.codim2`) by Newton in mpmath at ``digits + 10``
+   digits, rounds to ``digits`` significant digits and evaluates the residual
+   there (at ``digits + 20`` digits): it must be below ``10**(5 - digits)``;
+2. lists the roots on the imaginary axis (:mod:`.special_roots`) with
+   multiplicities from high-precision Taylor coefficients and checks them
+   against what the defining conditions imply (e.g. a zero-Hopf point
    ``c0 = c3 = 0``: ``lam = 0`` double, since ``c1 = kappa c3 = 0`` too, and
-   ``+-i sqrt(c2)/m``, nothing else); double precision argument-principle
-   counts (:func:`ddecont.roots.count_unstable`) are a second opinion, and for
-   the rotating state the homogeneous family (neutral roots divided out) is
-   counted too;
-4. counts unstable roots on each side: at offsets ``r`` along the normal of
-   every curve through the point (``r = 1e-5 max(1, a)``; four quadrants at a
-   crossing of two curves).
+   ``+-i sqrt(c2)/m``, nothing else; :mod:`ddecont.bifurcation.axis_check`),
+   with double precision argument-principle counts as a second opinion (for
+   the rotating state the homogeneous family too);
+3. counts unstable roots on each side (:mod:`ddecont.bifurcation.sides`): at
+   offsets ``r`` along the normal of every curve through the point
+   (``r = 1e-5 max(1, a)``; four sectors at a crossing of two curves).
 
 A point failing any check is kept with ``verified: false`` and its reasons.
 
@@ -234,6 +231,48 @@ def _refine(cand, p, digits):
         return _refine_at(cand, p, digits)
 
 
+def _rotating_checks(cand, x, p, par, digits, tol, pt, reasons):
+    """Rotating point: ``Omega``, ``R2``, branch, axis roots, second opinions, sides."""
+    pt["Omega"] = sr.mp_str(x[2], digits)
+    R2, = ss.rotating_eval(("R2",), x, par)
+    pt["R2"] = sr.mp_str(R2 / mpmath.mpf(str(p["beta"])), digits)
+    if not R2 > 0:
+        reasons.append("no rotating state here (R^2 <= 0)")
+    if not 2 * mpmath.pi * p["branch"] < x[2] * x[1] < 2 * mpmath.pi * (p["branch"] + 1):
+        reasons.append("Omega tau outside the branch")
+    axis, others, ok = sr.rotating_axis_roots(x, par, digits, digits)
+    expected = _expected_rotating(cand["spec"], x, par, tol)
+    kw = {"a": float(x[0]), "tau": float(x[1]), "Omega": float(x[2]), "m": p["m"],
+          "alpha": p["alpha"], "beta": p["beta"]}
+    checks = [count_second_opinion(rotating_nonhomogeneous(), kw, axis),
+              count_second_opinion(rotating_homogeneous(), kw, [])]
+    normals, sides = _rotating_sides(cand, x, par, digits, p["branch"])
+    pt["zero_root_multiplicity"] = sum(
+        e["multiplicity"] for e in axis
+        if abs(mpmath.mpc(mpmath.mpf(e["re"]), mpmath.mpf(e["im"]))) < tol)
+    return axis, ok, expected, checks, normals, sides
+
+
+def _ring_checks(cand, x, p, par, digits, tol, pt, reasons):
+    """Ring point: frequencies (co-rotating and lab frame), axis roots, second opinion, sides."""
+    a, tau = x[0], x[1]
+    if cand["spec"][0] == "ring-double-hopf":
+        pt["omegas"] = [sr.mp_str(w, digits) for w in x[2:]]
+        pt["omegas_lab"] = [sr.mp_str(w + mpmath.sqrt(a / par[0]), digits) for w in x[2:]]
+        if abs(x[2] - x[3]) < tol:
+            reasons.append("omega1 = omega2: the same Hopf pair twice")
+    else:
+        pt["omega"] = sr.mp_str(x[2], digits)
+    pt["families"] = cand.get("families", [])
+    pt["on_envelope"] = bool(cand.get("on_envelope", False))
+    axis, ok = sr.ring_axis_roots(a, tau, par, digits, digits)
+    expected = [(mpmath.mpc(0, w), 1) for w in x[2:]]
+    kw = {"a": float(a), "tau": float(tau), "m": p["m"], "alpha": p["alpha"], "beta": p["beta"]}
+    checks = [count_second_opinion(ring_first_harmonic(), kw, axis)]
+    normals, sides = _ring_sides(cand, x, par)
+    return axis, ok, expected, checks, normals, sides
+
+
 def _refine_at(cand, p, digits):
     t0 = time.perf_counter()
     system, nr, xr, res = _solve(cand, p, digits)
@@ -247,13 +286,14 @@ def _refine_at(cand, p, digits):
     if moved > 1e-3 * max(1.0, max(abs(g) for g in cand["guess"])):
         reasons.append(f"refined point moved {moved:.3g} from the curve's estimate")
     a, tau = nr.x[0], nr.x[1]
-    if not (p["a_min"] <= a <= p["a_max"] and 0 < tau <= p["tau_max"]):
+    outside = not (p["a_min"] <= a <= p["a_max"] and 0 < tau <= p["tau_max"])
+    if outside:
         reasons.append("refined point lies outside the region")
     pt = {"type": cand["type"], "curve": cand["curves"][0], "curves": cand["curves"],
           "state": cand["state"], "conditions": list(system.equations),
           "a": sr.mp_str(a, digits), "tau": sr.mp_str(tau, digits)}
     tol = mpmath.mpf(10) ** (-digits / 4)
-    if reasons and (not nr.converged or "outside" in reasons[-1]):
+    if not nr.converged or outside:
         pt.update({"residual": float(res), "newton_iterations": nr.iterations, "verified": False,
                    "reasons": reasons + ["axis roots and side counts not computed"],
                    "axis_roots": [], "axis_check": [], "normals": {}, "unstable_sides": [],
@@ -261,42 +301,9 @@ def _refine_at(cand, p, digits):
         return pt
     with mpmath.workdps(digits + 10):
         par = _mp_params(cand, p)
-        if cand["state"] == "rotating":
-            x = nr.x
-            pt["Omega"] = sr.mp_str(x[2], digits)
-            R2, = ss.rotating_eval(("R2",), x, par)
-            pt["R2"] = sr.mp_str(R2 / mpmath.mpf(str(p["beta"])), digits)
-            if not R2 > 0:
-                reasons.append("no rotating state here (R^2 <= 0)")
-            if not 2 * mpmath.pi * p["branch"] < x[2] * x[1] < 2 * mpmath.pi * (p["branch"] + 1):
-                reasons.append("Omega tau outside the branch")
-            axis, others, ok = sr.rotating_axis_roots(x, par, digits, digits)
-            expected = _expected_rotating(cand["spec"], x, par, tol)
-            kw = {"a": float(x[0]), "tau": float(x[1]), "Omega": float(x[2]), "m": p["m"],
-                  "alpha": p["alpha"], "beta": p["beta"]}
-            checks = [count_second_opinion(rotating_nonhomogeneous(), kw, axis),
-                      count_second_opinion(rotating_homogeneous(), kw, [])]
-            normals, sides = _rotating_sides(cand, x, par, digits, p["branch"])
-            pt["zero_root_multiplicity"] = sum(
-                e["multiplicity"] for e in axis
-                if abs(mpmath.mpc(mpmath.mpf(e["re"]), mpmath.mpf(e["im"]))) < tol)
-        else:
-            x = nr.x
-            if cand["spec"][0] == "ring-double-hopf":
-                pt["omegas"] = [sr.mp_str(w, digits) for w in x[2:]]
-                pt["omegas_lab"] = [sr.mp_str(w + mpmath.sqrt(a / par[0]), digits) for w in x[2:]]
-                if abs(x[2] - x[3]) < tol:
-                    reasons.append("omega1 = omega2: the same Hopf pair twice")
-            else:
-                pt["omega"] = sr.mp_str(x[2], digits)
-            pt["families"] = cand.get("families", [])
-            pt["on_envelope"] = bool(cand.get("on_envelope", False))
-            axis, ok = sr.ring_axis_roots(a, tau, par, digits, digits)
-            expected = [(mpmath.mpc(0, w), 1) for w in x[2:]]
-            kw = {"a": float(a), "tau": float(tau), "m": p["m"], "alpha": p["alpha"],
-                  "beta": p["beta"]}
-            checks = [count_second_opinion(ring_first_harmonic(), kw, axis)]
-            normals, sides = _ring_sides(cand, x, par)
+        checks_of = _rotating_checks if cand["state"] == "rotating" else _ring_checks
+        axis, ok, expected, checks, normals, sides = checks_of(cand, nr.x, p, par, digits, tol,
+                                                              pt, reasons)
     if not ok:
         reasons.append("cluster sizes and Taylor multiplicities of the axis roots disagree")
     reasons += compare_axis_roots(axis, expected, tol)
