@@ -80,8 +80,9 @@ def mp_polish_root(cf, lam0, dps: int = 30, *, multiplicity: int = 1, maxiter: i
     """Polish a root of ``cf`` to ``dps`` significant digits.
 
     Newton (``multiplicity = 1``) or its modified form ``lam -= m f / f'`` for
-    a root of known multiplicity ``m``, run at ``dps + 10`` digits until the
-    correction is below ``10**-(dps + 5) * max(1, |lam|)``.
+    a root of known multiplicity ``m`` (:func:`mp_newton` with the Jacobian
+    ``f'/m``), run at ``dps + 10`` digits until the correction is below
+    ``10**-(dps + 5) * max(1, |lam|)``.
 
     Returns
     -------
@@ -93,24 +94,19 @@ def mp_polish_root(cf, lam0, dps: int = 30, *, multiplicity: int = 1, maxiter: i
         raise ValueError(f"multiplicity must be a positive integer, got {multiplicity!r}")
     params = merge_params(params, kw)
     with mpmath.workdps(dps + 10):
-        lam = mpmath.mpc(lam0)
-        tol = mpmath.mpf(10) ** (-(dps + 5))
-        it = 0
-        for it in range(1, maxiter + 1):
-            f = cf.mp(lam, params)
-            d = cf.mp_dlam(lam, params)
-            if f == 0 or d == 0:
-                break
-            step = multiplicity * f / d
-            lam -= step
-            if abs(step) <= tol * max(1, abs(lam)):
-                break
+        m = int(multiplicity)
+        # modified Newton lam -= m f/f' is Newton with the Jacobian f'/m; stop on the step
+        nr = mp_newton(lambda z: [cf.mp(z[0], params)], lambda z: [[cf.mp_dlam(z[0], params) / m]],
+                       [mpmath.mpc(lam0)], dps, maxiter=maxiter, tol=mpmath.inf,
+                       xtol=mpmath.mpf(10) ** (-(dps + 5)))
+        lam = mpmath.mpc(nr.x[0])
         f = cf.mp(lam, params)
         d = cf.mp_dlam(lam, params)
         est = (mpmath.mpf(0) if f == 0 else
-               multiplicity * abs(f / d) if d != 0 else mpmath.inf)
+               m * abs(f / d) if d != 0 else mpmath.inf)
         converged = bool(est <= mpmath.mpf(10) ** (-dps) * max(1, abs(lam)))
-        return MpRoot(+lam, abs(f), abs(d), est, int(multiplicity), it, converged, dps)
+        steps = nr.iterations + (1 if nr.converged else 0)
+        return MpRoot(+lam, abs(f), abs(d), est, m, steps, converged, dps)
 
 
 class Multiplicity:
