@@ -122,3 +122,21 @@ def test_hayes_model_file_bogdanov_takens_closed_form_at_tau_0_3():
         third = 1 / mpmath.mpf("0.3")  # a = 1/tau, b = -1/tau
         assert abs(mpmath.mpf(r["a"]) - third) < mpmath.mpf(10) ** -29
         assert abs(mpmath.mpf(r["b"]) + third) < mpmath.mpf(10) ** -29
+
+
+def test_oscillator_turning_point_closed_form_with_zeta_0_1():
+    """x'' + 2 zeta x' + x + k x(t - tau) = 0: the Hopf curve k = |1 - w^2 + 2 i zeta w|
+    turns in k at k* = 2 zeta sqrt(1 - zeta^2), w*^2 = 1 - 2 zeta^2, and
+    tau* = arg(w^2 - 1 + 2 i zeta w) / w (the first curve), zeta = 0.1 a decimal."""
+    m = DDEModel.from_toml("examples/models/oscillator.toml")
+    tp = {"type": "turning-point", "k": 0.199, "tau": 1.7, "omega": 0.99, "parameter": "k"}
+    (r,) = refine_points(m, _curve("k", "tau", {"zeta": 0.1}, [tp]), 30)
+    assert r["converged"]
+    with mpmath.workdps(50):
+        z = mpmath.mpf("0.1")
+        k = 2 * z * mpmath.sqrt(1 - z ** 2)
+        w = mpmath.sqrt(1 - 2 * z ** 2)
+        tau = mpmath.atan2(2 * z * w, w ** 2 - 1) % (2 * mpmath.pi) / w  # e^{i w tau} k = w^2 - 1 + 2 i zeta w
+        tol = mpmath.mpf(10) ** -29
+        assert abs(mpmath.mpf(r["k"]) - k) < tol and abs(mpmath.mpf(r["omega"]) - w) < tol
+        assert abs(mpmath.mpf(r["tau"]) - tau) < tol
