@@ -19,9 +19,9 @@ import mpmath
 import numpy as np
 import pytest
 
-from ddecont.bifurcation.codim2 import (MpSystem, bogdanov_takens_system, decimal_values,
-                                        dedupe, double_hopf_system, hopf_curve, refine,
-                                        turning_point_system, zero_hopf_system)
+from ddecont.bifurcation.codim2 import (MpSystem, bogdanov_takens_system, double_hopf_system,
+                                        hopf_curve, turning_point_system, zero_hopf_system)
+from ddecont.bifurcation.mp_refine import decimal_values, dedupe, refine
 from ddecont.bifurcation.sides import curve_normal, side_counts, side_offsets
 from ddecont.characteristic import CharacteristicFunction
 from ddecont.verify import mp_newton

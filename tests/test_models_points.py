@@ -32,8 +32,9 @@ equations = ["mu + 3*tanh(x(t)) - x(t) - k*x(t - tau)"]
 """
 
 
-def _curve(p1, p2, fixed, points):
-    return type("C", (), {"p1": p1, "p2": p2, "fixed": fixed, "special_points": points})()
+def _curve(p1, p2, fixed, points, kind="hopf"):
+    return type("C", (), {"kind": kind, "p1": p1, "p2": p2, "fixed": fixed,
+                          "special_points": points})()
 
 
 def _two_delay_reference(t1, t2=2):
@@ -140,3 +141,21 @@ def test_oscillator_turning_point_closed_form_with_zeta_0_1():
         tol = mpmath.mpf(10) ** -29
         assert abs(mpmath.mpf(r["k"]) - k) < tol and abs(mpmath.mpf(r["omega"]) - w) < tol
         assert abs(mpmath.mpf(r["tau"]) - tau) < tol
+
+
+FOLD_CIRCLE = """
+variables = ["x"]
+parameters = { p = 0.5, q = 0.5, tau = 0.5 }
+equations = ["(p**2 + q**2)*x(t) - x(t - tau) - x(t)**3"]
+"""  # f = lam - (p^2 + q^2) + e^{-lam tau} at x = 0: the fold curve p^2 + q^2 = 1
+
+
+def test_fold_curve_turning_points_closed_form():
+    m = DDEModel.from_string(FOLD_CIRCLE)
+    tps = [{"type": "turning-point", "p": 0.999, "q": 0.01, "parameter": "p"},
+           {"type": "turning-point", "p": -0.02, "q": 1.001, "parameter": "q"}]
+    r1, r2 = refine_points(m, _curve("p", "q", {"tau": 0.5}, tps, kind="fold"), 30)
+    assert r1["converged"] and r2["converged"] and "omega" not in r1
+    tol = mpmath.mpf(10) ** -29
+    assert abs(mpmath.mpf(r1["p"]) - 1) < tol and abs(mpmath.mpf(r1["q"])) < tol
+    assert abs(mpmath.mpf(r2["p"])) < tol and abs(mpmath.mpf(r2["q"]) - 1) < tol

@@ -1,4 +1,4 @@
-"""Codimension-two points and turning points in mpmath: defining systems, refinement, dedupe.
+"""Codimension-two points and turning points in mpmath: the defining systems (model-free).
 
 Model-free: a system sees named unknowns and callables, or a characteristic
 function ``f(lam; p)`` (anything with ``mp``, ``mp_dlam``, ``mp_dparam``,
@@ -14,14 +14,14 @@ Systems of a characteristic function (``lam = i w``, ``w`` real; with real
 coefficients ``Im f(i w)`` is odd in ``w`` and is divided by ``w`` so that
 ``w = 0`` is not a solution):
 
-=====================  ====================================================================
-:func:`hopf_curve`      ``Re f(i w) = 0, Im f(i w) [/ w] = 0`` in ``(w, p...)`` -- a curve
-:func:`turning_point_system` of it: the tangent's ``p1`` component vanishes,
-                        ``det d(Re f, Im f, extra)/d(unknowns without p1) = 0``
-:func:`double_hopf_system` ``f(i w1) = f(i w2) = 0`` (4 real equations), ``w1 != w2``
-:func:`zero_hopf_system` ``Re f(i w) = 0, Im f(i w)/w = 0, g(0) = 0``
-:func:`bogdanov_takens_system` ``g(0) = 0, g'(0) = 0``
-=====================  ====================================================================
+* :func:`hopf_curve`: ``Re f(i w) = 0``, ``Im f(i w) [/w] = 0`` in ``(w, p...)``, a curve;
+* :func:`fold_curve`: ``g(0) = 0`` in ``(p...)``, a curve;
+* :func:`turning_point_system` of a curve: its tangent's ``p1`` component
+  vanishes, ``det d(F)/d(unknowns without p1) = 0``;
+* :func:`double_hopf_system`: ``f(i w1) = f(i w2) = 0`` (4 real equations),
+  a solution with ``w1 = w2`` is not one;
+* :func:`zero_hopf_system`: ``Re f(i w) = 0``, ``Im f(i w)/w = 0``, ``g(0) = 0``;
+* :func:`bogdanov_takens_system`: ``g(0) = 0``, ``g'(0) = 0``;
 
 with ``g = f / lam^k`` (``k`` the multiplicity of a neutral root at 0,
 ``g^(j)(0) = f^(k + j)(0) / (k + j)!`` by :func:`mpmath.diff`).  ``extra``
@@ -29,30 +29,22 @@ with ``g = f / lam^k`` (``k`` the multiplicity of a neutral root at 0,
 equilibrium ``F(x_eq; p) = 0`` of a model whose equilibrium is not in closed
 form, with the equilibrium coordinates among the unknowns.
 
-:func:`refine` solves a square system to ``digits`` significant digits (Newton
-at ``digits + 10`` digits, converged when the next Newton correction is below
-``10**-digits`` relative to each coordinate, or absolute for a coordinate
-below ``xfloor``) and rounds; :func:`dedupe` drops refined points that
-coincide.
+:mod:`.mp_refine` solves such a system to ``digits`` significant digits and
+drops refined points that coincide.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Sequence
 
 import mpmath
 
 from ..verify import mp_fd_jacobian, mp_newton
 
-__all__ = ["MpSystem", "MpEquations", "hopf_curve", "turning_point_system",
-           "double_hopf_system", "zero_hopf_system", "bogdanov_takens_system", "Refined",
-           "refine", "dedupe", "mp_str", "decimal_values", "deflated_taylor"]
-
-
-def mp_str(x, digits: int) -> str:
-    """``x`` as a decimal string of ``digits`` significant digits (trailing zeros kept)."""
-    return mpmath.nstr(x, int(digits), strip_zeros=False)
+__all__ = ["MpSystem", "MpEquations", "hopf_curve", "fold_curve", "turning_point_system",
+           "double_hopf_system", "zero_hopf_system", "bogdanov_takens_system",
+           "deflated_taylor"]
 
 
 class MpSystem:
@@ -313,87 +305,26 @@ def bogdanov_takens_system(cf, names: Sequence[str], *, k0: int = 0,
     return MpSystem(s.order, ("g(0) = 0", "g'(0) = 0") + s.labels(), F)
 
 
-class Refined:
-    """A square system solved and rounded (:func:`refine`).
+def fold_curve(cf, names: Sequence[str], *, k0: int = 0,
+               extra: MpEquations | None = None, order=None) -> MpSystem:
+    """The fold curve ``g(0) = 0`` (real ``f``, plus ``extra``) in the unknowns ``names``
+    (or ``order``); analytic Jacobian ``dg(0)/dp`` from ``df/dp`` (so that the
+    determinant of a turning point is exact to the working precision)."""
+    s = _FSystem(cf, (), names, order, extra)
 
-    Attributes
-    ----------
-    x : list of mpmath.mpf
-        The Newton solution at ``digits + 10`` digits.
-    rounded : list of mpmath.mpf
-        ``x`` rounded to ``digits`` significant digits.
-    residual : mpmath.mpf
-        ``max|F(rounded)|`` at ``digits + 20`` digits.
-    newton : NewtonResult
-    converged : bool
-        Newton converged and (with ``check_digits``) its error estimate is
-        below ``10**-digits`` relative to each coordinate.
-    """
+    def F(x, fixed):
+        _, vals = s.split(x, fixed)
+        return [deflated_taylor(cf, vals, k0, 0)] + s.extra_rows(x, fixed)[0]
 
-    def __init__(self, x, rounded, residual, newton, converged):
-        self.x, self.rounded, self.residual = x, rounded, residual
-        self.newton, self.converged = newton, converged
+    def J(x, fixed):
+        _, vals = s.split(x, fixed)
+        row = [0] * len(s.order)
+        for n in s.names:
+            if k0 == 0:
+                row[s.pos[n]] = mpmath.re(cf.mp_dparam(n, 0, vals))
+            else:
+                row[s.pos[n]] = mpmath.re(mpmath.diff(lambda z: cf.mp_dparam(n, z, vals), 0, k0)
+                                          ) / math.factorial(k0)
+        return [row] + s.extra_rows(x, fixed)[1]
 
-    def __repr__(self):
-        return (f"Refined(converged={self.converged}, residual={mpmath.nstr(self.residual, 3)}, "
-                f"iterations={self.newton.iterations})")
-
-
-def refine(system: MpSystem, x0, params=None, digits: int = 30, *, check_digits: bool = False,
-           xfloor=None, maxiter: int = 50) -> Refined:
-    """Solve ``system`` from ``x0`` and round to ``digits`` significant digits.
-
-    Newton (:func:`~ddecont.verify.mp_newton`) runs at ``digits + 10`` digits
-    (residual target ``10**-(digits + 5)``) inside ``workdps(digits + 20)``.
-    With ``check_digits`` the point is converged only when the next Newton
-    correction is at most ``10**-digits * max(|x_j|, xfloor)`` for every
-    coordinate (``xfloor`` default ``10**-5``: below it a coordinate is
-    accurate to ``10**-(digits + 5)`` absolutely): the digits claimed.
-
-    ``params`` must already be mpmath numbers (or strings) at full precision.
-    """
-    digits = int(digits)
-    with mpmath.workdps(digits + 20):
-        kw = {"maxiter": maxiter}
-        if check_digits:
-            kw["xtol"] = mpmath.mpf(10) ** (-digits)
-            kw["xfloor"] = mpmath.mpf(10) ** -5 if xfloor is None else mpmath.mpf(xfloor)
-        nr = system.solve(x0, params, digits + 10, **kw)
-        xr = [mpmath.mpf(mpmath.nstr(v, digits)) for v in nr.x]
-        res = max(abs(v) for v in system.F(xr, params))
-    return Refined(nr.x, xr, res, nr, bool(nr.converged))
-
-
-def dedupe(points: list, digits: int, keys: Sequence[str], same: Callable | None = None,
-           merge: Callable | None = None) -> list:
-    """Drop refined points that coincide: ``same(o, q)`` (default: equal ``type``) and
-    every ``keys`` value (decimal strings) equal to ``10**(5 - digits)`` relative.
-    ``merge(kept, dropped)`` updates the kept point (e.g. joins where it was seen)."""
-    out = []
-    with mpmath.workdps(int(digits) + 10):
-        tol = mpmath.mpf(10) ** (5 - int(digits))
-        for q in points:
-            dup = next((o for o in out if (same(o, q) if same else o["type"] == q["type"])
-                        and all(abs(mpmath.mpf(o[k]) - mpmath.mpf(q[k]))
-                                < tol * max(1, abs(mpmath.mpf(q[k]))) for k in keys)), None)
-            if dup is None:
-                out.append(q)
-            elif merge is not None:
-                merge(dup, q)
-    return out
-
-
-def decimal_values(values: Mapping, exact: Mapping | None = None) -> dict:
-    """Parameter values as mpmath numbers at the current precision.
-
-    A float ``v`` enters as the decimal ``repr(v)`` (the shortest decimal that
-    rounds to it: ``0.1`` is the decimal 0.1, not the double nearest 0.1; exact
-    for every decimal of up to 15 significant digits); ``exact[name]`` (a decimal
-    string, e.g. as typed on the command line) takes precedence.
-    """
-    out = {}
-    for k, v in values.items():
-        text = (exact or {}).get(k)
-        out[k] = mpmath.mpf(text) if text is not None else (
-            mpmath.mpf(repr(float(v))) if isinstance(v, (int, float)) else mpmath.mpmathify(v))
-    return out
+    return MpSystem(s.order, ("g(0) = 0",) + s.labels(), F, J)

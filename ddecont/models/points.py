@@ -8,9 +8,10 @@ of ``det = c h^k`` where there is one), ``lam = i omega``, real coefficients,
 * ``bogdanov-takens``: unknowns ``(p1, p2)``: ``g(0) = 0``, ``g'(0) = 0``;
 * ``zero-hopf``: ``(omega, p1, p2)``: ``Re f(i w) = 0``, ``Im f(i w)/w = 0``, ``g(0) = 0``;
 * ``double-hopf``: ``(omega1, omega2, p1, p2)``: the Hopf pair for both frequencies;
-* ``turning-point`` (in ``p1``): ``(omega, p1, p2)``: the Hopf curve and
-  ``det d(Re f, Im f/w)/d(omega, p2) = 0`` (in ``p2``, a point whose
-  ``parameter`` is ``p2``: the determinant with respect to ``(omega, p1)``).
+* ``turning-point`` (in ``p1``) of a Hopf curve: ``(omega, p1, p2)``: the Hopf
+  curve and ``det d(Re f, Im f/w)/d(omega, p2) = 0`` (in ``p2``, a point whose
+  ``parameter`` is ``p2``: the determinant with respect to ``(omega, p1)``);
+  of a fold curve: ``(p1, p2)``: ``g(0) = 0`` and ``dg(0)/dp2 = 0``.
 
 A model whose equilibrium is not in closed form has its equilibrium
 coordinates (``x_eq``, ...) as unknowns too, with the equations
@@ -33,9 +34,10 @@ import re
 import mpmath
 import sympy as sp
 
-from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, decimal_values,
-                                  double_hopf_system, hopf_curve, mp_str, refine,
-                                  turning_point_system, zero_hopf_system)
+from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, double_hopf_system,
+                                  fold_curve, hopf_curve, turning_point_system,
+                                  zero_hopf_system)
+from ..bifurcation.mp_refine import decimal_values, mp_str, refine
 from .parse import ModelError
 
 __all__ = ["refine_points", "equilibrium_equations"]
@@ -74,8 +76,8 @@ def equilibrium_equations(model) -> MpEquations | None:
                        lambda v: {n: list(g(*args(v))) for n, g in grads.items()})
 
 
-def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None):
-    """``(engine system, unknown names)`` of one special-point type."""
+def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None, kind="hopf"):
+    """``(engine system, unknown names)`` of one special-point type on a ``kind`` curve."""
     names = [p1, p2] + list(eq_names)
     if typ == "bogdanov-takens":
         s = bogdanov_takens_system(cf, names, k0=k0, extra=extra)
@@ -84,8 +86,9 @@ def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None):
     elif typ == "double-hopf":
         s = double_hopf_system(cf, names, extra=extra)
     elif typ == "turning-point":
-        s = turning_point_system(hopf_curve(cf, names, extra=extra),
-                                 p2 if turning_in == p2 else p1)
+        curve = (fold_curve(cf, names, k0=k0, extra=extra) if kind == "fold"
+                 else hopf_curve(cf, names, extra=extra))
+        s = turning_point_system(curve, p2 if turning_in == p2 else p1)
     else:
         raise ModelError(f"unknown special point type {typ!r}")
     return s, list(s.unknowns)
@@ -158,7 +161,7 @@ def _refine_one(d, cf, curve, sp_, digits, extra, eq_names, texts):
     point = _point_values(sp_, d, curve, eq_names)
     k0 = sum(m for z, m in cf.neutral(point) if abs(z) < 1e-12)
     system, names = _system(cf, sp_["type"], curve.p1, curve.p2, k0, extra, eq_names,
-                            sp_.get("parameter"))
+                            sp_.get("parameter"), getattr(curve, "kind", "hopf"))
     x0 = [sp_[n] if n in sp_ else point[n] for n in names]
     with mpmath.workdps(digits + 20):
         fixed = decimal_values({k: v for k, v in curve.fixed.items() if k not in names},

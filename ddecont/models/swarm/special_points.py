@@ -37,7 +37,7 @@ import numpy as np
 
 from ..._validation import check_params
 from ...bifurcation.axis_check import compare_axis_roots, count_second_opinion
-from ...bifurcation.codim2 import dedupe, refine
+from ...bifurcation.mp_refine import dedupe, refine
 from ...bifurcation.sides import curve_normal, side_counts
 from . import special_roots as sr
 from . import special_systems as ss
