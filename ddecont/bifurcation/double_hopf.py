@@ -78,13 +78,16 @@ class DoubleHopfPoint:
         ``max|F|`` of the double-Hopf system at the point.
     segments : tuple of int
         Segment indices on the first and second branch where the crossing was seen.
+    x : numpy.ndarray or None
+        The solution vector in the order of the double-Hopf system's unknowns.
     """
 
-    def __init__(self, values, omegas, residual, segments):
+    def __init__(self, values, omegas, residual, segments, x=None):
         self.values = dict(values)
         self.omegas = tuple(float(w) for w in omegas)
         self.residual = float(residual)
         self.segments = tuple(int(s) for s in segments)
+        self.x = None if x is None else np.asarray(x, dtype=float)
 
     def __repr__(self):
         vals = ", ".join(f"{k}={v:.10g}" for k, v in self.values.items())
@@ -95,19 +98,30 @@ class DoubleHopfPoint:
                 "residual": self.residual, "segments": list(self.segments)}
 
 
-def _interp(branch, i, u):
-    return (1 - u) * branch.points[i] + u * branch.points[i + 1]
+def _interp(points, i, u):
+    return (1 - u) * points[i] + u * points[i + 1]
+
+
+def _points(branch):
+    return np.asarray(getattr(branch, "points", branch), dtype=float)
+
+
+def _in_box(vals, p1, p2, box):
+    return box is None or (box[0][0] <= vals[p1] <= box[0][1]
+                           and box[1][0] <= vals[p2] <= box[1][1])
 
 
 def locate_double_hopf(first: DefiningSystem, branch1, p1: str, p2: str,
                        second: DefiningSystem | None = None, branch2=None, *,
-                       tol: float = 1e-8, params=None) -> list:
+                       tol: float = 1e-8, params=None, box=None,
+                       same_pair_rtol: float | None = None, errors=()) -> list:
     """Double-Hopf points where ``branch1`` and ``branch2`` cross in ``(p1, p2)``.
 
     Parameters
     ----------
     first, branch1 : DefiningSystem, Branch
-        A Hopf system and a branch continued with it.
+        A Hopf system and a branch continued with it (or the branch's points,
+        an array in the order of ``first.unknowns``).
     p1, p2 : str
         The parameter plane.
     second, branch2 : optional
@@ -116,38 +130,47 @@ def locate_double_hopf(first: DefiningSystem, branch1, p1: str, p2: str,
         Frequencies closer than ``tol`` (or, for real ``f``, opposite within
         ``tol``) mark a spurious solution, which is dropped; crossings within
         ``tol`` of an already found point are merged.
+    box : ((lo1, hi1), (lo2, hi2)), optional
+        Keep only solutions with ``p1``, ``p2`` in the box.
+    same_pair_rtol : float, optional
+        Skip, before solving, a crossing whose interpolated frequencies agree
+        in modulus to ``same_pair_rtol (1 + |w|)`` (a curve retraced, not two
+        Hopf pairs).
+    errors : tuple of exception types
+        Failures of Newton to skip besides :class:`ContinuationError`.
     """
     second_sys = first if second is None else second
     self_mode = branch2 is None
     branch2 = branch1 if self_mode else branch2
+    A, B = _points(branch1), _points(branch2)
     w1 = first.hopf_frequencies()[0]
     w2 = second_sys.hopf_frequencies()[0]
-    i1 = (first.index(p1), first.index(p2))
-    i2 = (second_sys.index(p1), second_sys.index(p2))
-    P = branch1.points[:, list(i1)]
-    Q = None if self_mode else branch2.points[:, list(i2)]
+    i1 = [first.index(p1), first.index(p2)]
+    i2 = [second_sys.index(p1), second_sys.index(p2)]
     system = double_hopf_system(first, second_sys)
     mirror = any(b.kind == "hopf" and b.info.get("real_coefficients") for b in system.blocks)
     found = []
-    for i, j, u, v, _pt in intersect_polylines(P, Q):
-        x1 = _interp(branch1, i, u)
-        x2 = _interp(branch2, j, v)
-        g1 = dict(zip(first.unknowns, x1))
-        g2 = dict(zip(second_sys.unknowns, x2))
+    for i, j, u, v, _pt in intersect_polylines(A[:, i1], None if self_mode else B[:, i2]):
+        g1 = dict(zip(first.unknowns, _interp(A, i, u)))
+        g2 = dict(zip(second_sys.unknowns, _interp(B, j, v)))
+        if same_pair_rtol is not None and abs(abs(g1[w1]) - abs(g2[w2])) < same_pair_rtol * (
+                1 + abs(g1[w1])):
+            continue
         guess = {k: 0.5 * (g1[k] + g2[k]) for k in g1 if k != w1 and k in g2}
         guess["omega1"], guess["omega2"] = g1[w1], g2[w2]
         try:
             x = system.solve(guess, params=params)
-        except ContinuationError:
+        except (ContinuationError,) + tuple(errors):
             continue
         vals = dict(zip(system.unknowns, x))
         o1, o2 = vals["omega1"], vals["omega2"]
         if abs(o1 - o2) <= tol or (mirror and abs(o1 + o2) <= tol):
             continue
+        if not _in_box(vals, p1, p2, box):
+            continue
         if any(np.linalg.norm([vals[p1] - d.values[p1], vals[p2] - d.values[p2]]) <= tol
                for d in found):
             continue
         res = float(np.max(np.abs(system.residual(x))))
-        found.append(DoubleHopfPoint(vals, (o1, o2), res, (i, j)))
+        found.append(DoubleHopfPoint(vals, (o1, o2), res, (i, j), x))
     return found
-
