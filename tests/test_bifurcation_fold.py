@@ -53,8 +53,8 @@ def test_zero_hopf_located():
     x0 = system.solve({"omega": 1.4, "a": 0.2, "b": -1.4})
     br = system.continue_curve(x0, bounds={"a": (-1.5, 0.9)}, both_ways=True,
                                events=[zero_hopf(system, cf), bogdanov_takens(system)])
-    zh = br.special("zero_hopf")
+    zh = br.special("zero-hopf")
     assert len(zh) == 1
     np.testing.assert_allclose(zh[0].point, [np.pi / 2, 0, -np.pi / 2], atol=1e-9)
     assert abs(zh[0].data["omega"] - np.pi / 2) < 1e-9  # omega != 0: zero-Hopf, not BT
-    assert not br.special("bogdanov_takens")  # the box a < 0.9 stops before a -> 1
+    assert not br.special("bogdanov-takens")  # the box a < 0.9 stops before a -> 1

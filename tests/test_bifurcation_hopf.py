@@ -66,14 +66,14 @@ def test_passes_bt_into_mirror_branch(branch):
 
 
 def test_bogdanov_takens_located(branch):
-    bt = branch.special("bogdanov_takens")
+    bt = branch.special("bogdanov-takens")
     assert len(bt) == 1
     w, a, b = bt[0].point
     assert abs(w) < 1e-10
     np.testing.assert_allclose([a, b], [1 / TAU, -1 / TAU], atol=1e-8)
     # a = omega cot(omega tau) is even in omega with its maximum 1/tau at omega = 0:
     # the curve turns in a exactly there
-    tp = branch.special("turning_point[a]")
+    tp = branch.special("turning-point", parameter="a")
     assert len(tp) == 1
     np.testing.assert_allclose(tp[0].point[1:], [1 / TAU, -1 / TAU], atol=1e-8)
 

@@ -49,11 +49,11 @@ def test_from_json_rejects_other_formats():
 
 def test_repr_and_column(branch):
     r = repr(branch)
-    assert "closed_loop" in r and "turning_point[0] x2" in r and "names=['x', 'y']" in r
+    assert "closed_loop" in r and "turning-point[0] x2" in r and "names=['x', 'y']" in r
     np.testing.assert_array_equal(branch.column("y"), branch.points[:, 1])
     with pytest.raises(ValueError, match="unknown coordinate"):
         branch.column("z")
-    assert "SpecialPoint('turning_point[0]'" in repr(branch.events[0])
+    assert "SpecialPoint('turning-point[0]'" in repr(branch.events[0])
 
 
 def test_plot_draws_the_points(branch):
@@ -111,3 +111,35 @@ def test_terminal_event_stops_there():
 def test_special_point_dict_round_trip():
     sp = SpecialPoint("bt", 3, [1.0, 2.0], 1e-14, [0.0, 1.0], 0.5, {"omega": 0.0})
     assert SpecialPoint.from_dict(sp.to_dict()) == sp
+
+
+def test_one_spelling_of_kinds_and_the_parameter_in_data():
+    """Turning points and boundary hits are kinds ``turning-point``/``bounds`` with the
+    coordinate in ``data``; the old spellings still select the same points."""
+    from ddecont.continuation.special import SpecialKind
+
+    from ddecont.continuation import continue_both_ways
+
+    b = continue_both_ways(F, [0.6, 0.8], jac=J, names=("x", "y"),
+                           events=[turning_point_event(0, "x"), turning_point_event(1, "y")],
+                           bounds={"y": (-0.5, None)})
+    assert b.status == "bounds"
+    tx = b.special("turning-point", parameter="x")
+    # the circle x^2 + y^2 = 1 turns in x at (+-1, 0) and in y at (0, 1) above y = -0.5
+    assert sorted(round(e.point[0], 8) for e in tx) == [-1.0, 1.0]
+    assert [round(e.point[1], 8) for e in b.special("turning-point", parameter="y")] == [1.0]
+    for e in b.events:
+        assert e.kind in (SpecialKind.TURNING_POINT, SpecialKind.BOUNDS)
+        assert e.parameter in ("x", "y") and e.data["coordinate"] == ("x", "y").index(e.parameter)
+    hit = b.special("bounds", parameter="y")
+    assert len(hit) == 2 and all(abs(e.point[1] + 0.5) < 1e-10 for e in hit)
+    assert sorted(round(e.point[0] ** 2, 10) for e in hit) == [0.75, 0.75]
+    assert all(e.data["side"] == "lo" for e in hit)
+    # the same points by index and by the older spellings
+    assert b.special("turning-point", parameter=0) == tx
+    assert b.special("turning_point[x]") == tx == b.special("turning-point[x]")
+    assert b.special("bounds[1]") == hit
+    assert len(b.special("turning_point")) == 3
+    # JSON: the kind is spelt once, the parameter is data
+    ev = json.loads(b.to_json())["events"]
+    assert {e["kind"] for e in ev} == {"turning-point", "bounds"}

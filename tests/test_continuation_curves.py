@@ -32,8 +32,8 @@ def test_unit_circle_closed_loop_and_extremes(predictor):
     assert np.all(np.diff(ang) > 0) or np.all(np.diff(ang) < 0)
     assert abs(abs(ang[-1] - ang[0]) - 2 * np.pi) < 1e-10
     # turning points: in x at (+-1, 0), in y at (0, +-1), each once
-    tx = sorted(b.special("turning_point[0]"), key=lambda e: e.point[0])
-    ty = sorted(b.special("turning_point[1]"), key=lambda e: e.point[1])
+    tx = sorted(b.special("turning-point", parameter=0), key=lambda e: e.point[0])
+    ty = sorted(b.special("turning-point", parameter=1), key=lambda e: e.point[1])
     assert len(tx) == 2 and len(ty) == 2
     np.testing.assert_allclose([e.point for e in tx], [[-1, 0], [1, 0]], atol=1e-8)
     np.testing.assert_allclose([e.point for e in ty], [[0, -1], [0, 1]], atol=1e-8)
@@ -65,7 +65,7 @@ def test_cubic_fold_curve_passes_both_turning_points():
     np.testing.assert_allclose(b.points[-1][0], 3, atol=1e-10)  # left the box at x = 3
     x, mu = b.points.T
     assert np.max(np.abs(mu - (x ** 3 / 3 - x))) < 1e-10
-    tps = b.special("turning_point[mu]")
+    tps = b.special("turning-point", parameter="mu")
     assert len(tps) == 2
     np.testing.assert_allclose(tps[0].point, [-1, 2 / 3], atol=1e-8)
     np.testing.assert_allclose(tps[1].point, [1, -2 / 3], atol=1e-8)
@@ -82,10 +82,10 @@ def test_sphere_plane_circle_in_3d_with_finite_differences():
     assert b.meta["jacobian"] == "finite differences"
     assert np.max(np.abs(np.linalg.norm(b.points, axis=1) - 1)) < 1e-10
     assert np.max(np.abs(b.points.sum(axis=1))) < 1e-10
-    z = sorted(e.point[2] for e in b.special("turning_point[2]"))
+    z = sorted(e.point[2] for e in b.special("turning-point", parameter=2))
     np.testing.assert_allclose(z, [-np.sqrt(2 / 3), np.sqrt(2 / 3)], atol=1e-8)
     # the extreme point is (-1, -1, 2)/sqrt(6)
-    top = max(b.special("turning_point[2]"), key=lambda e: e.point[2])
+    top = max(b.special("turning-point", parameter=2), key=lambda e: e.point[2])
     np.testing.assert_allclose(top.point, np.array([-1, -1, 2]) / np.sqrt(6), atol=1e-8)
 
 
@@ -103,7 +103,7 @@ def test_both_ways_join_ellipse_arc():
     # tangents consistently oriented along the joined polyline
     chords = np.diff(b.points, axis=0)
     assert np.all(np.einsum("ij,ij->i", chords, b.tangents[1:]) > 0)
-    assert len(b.special("bounds[1]")) == 2
+    assert len(b.special("bounds", parameter=1)) == 2
 
 
 @settings(max_examples=12, deadline=None)

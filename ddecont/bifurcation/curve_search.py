@@ -200,11 +200,11 @@ def _events(system, kind, p1, p2, g_test):
     ev = [turning_point(system, p1), turning_point(system, p2)]
     if kind == "hopf":
         j = system.index("omega")
-        ev.append(Event("bogdanov-takens", lambda x: x[j], terminal=True))
+        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j], terminal=True))
         if g_test is not None:
-            ev.append(Event("zero-hopf", lambda x: g_test(system.values(x), 0)))
+            ev.append(Event(SpecialKind.ZERO_HOPF, lambda x: g_test(system.values(x), 0)))
     elif g_test is not None:
-        ev.append(Event("bogdanov-takens", lambda x: g_test(system.values(x), 1)))
+        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: g_test(system.values(x), 1)))
     return ev
 
 
@@ -260,35 +260,31 @@ def batch_counts(cf, values):
     return out
 
 
-_KIND = {"turning_point": SpecialKind.TURNING_POINT, "bogdanov-takens":
-         SpecialKind.BOGDANOV_TAKENS, "zero-hopf": SpecialKind.ZERO_HOPF}
-
-
 def _curve_points(system, c, kind, p1, p2, scale):
     out = []
     turns = []
     for e in c.branch.events:
-        k = str(e.kind)
-        if k.startswith("bounds"):
+        base = e.kind
+        if base == SpecialKind.BOUNDS:
             continue
-        base = k.split("[")[0]
         v = system.values(e.point)
-        if base == "zero-hopf" and abs(v.get("omega", 1.0)) < 1e-6:
+        if base == SpecialKind.ZERO_HOPF and abs(v.get("omega", 1.0)) < 1e-6:
             continue  # that zero is the Bogdanov-Takens point
         rec = c.records[e.index] if 0 <= e.index < len(c.records) else {}
         state = {u: v[u] for u in system.unknowns if u not in (p1, p2, "omega")}
-        om = [abs(v["omega"])] if "omega" in v and base != "bogdanov-takens" else (
-            [0.0] if base == "bogdanov-takens" and kind == "hopf" else [])
+        bt = base == SpecialKind.BOGDANOV_TAKENS
+        om = [abs(v["omega"])] if "omega" in v and not bt else ([0.0] if bt and kind == "hopf"
+                                                                  else [])
         data = {"curve": c.index, "located": bool(e.data.get("located", True))}
-        if base == "turning_point":
-            data["parameter"] = k[k.index("[") + 1:-1]
-        sp_ = SpecialPoint(_KIND[base], e.index, e.point, e.value, e.tangent, e.arclength,
+        if base == SpecialKind.TURNING_POINT:
+            data["parameter"] = e.parameter
+        sp_ = SpecialPoint(base, e.index, e.point, e.value, e.tangent, e.arclength,
                            data, params={p1: v[p1], p2: v[p2]}, state=state, omegas=om,
                            unstable_before=rec.get("unstable_left"),
                            unstable_after=rec.get("unstable_right"),
                            residual=float(np.max(np.abs(system.residual(e.point)))),
                            status=Status.LOCATED if data["located"] else Status.NOT_CONVERGED)
-        if base == "turning_point":
+        if base == SpecialKind.TURNING_POINT:
             turns.append(sp_)
         out.append(sp_)
     if kind == "fold":  # the tangent has no (p1, p2) part: a cusp of the projection

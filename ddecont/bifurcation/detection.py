@@ -5,12 +5,13 @@ Each returns a :class:`~ddecont.continuation.Event` for a
 ``events=[...]`` to :meth:`DefiningSystem.continue_curve`.
 
 * :func:`turning_point` -- ``g = t[p]``, the tangent component along the
-  unknown ``p``: a turning point of the curve with respect to ``p``.
-* :func:`bogdanov_takens` -- on a Hopf curve, ``g = omega``: the Hopf pair
+  unknown ``p``: a turning point of the curve with respect to ``p`` (kind
+  ``turning-point``, ``data["parameter"]`` = ``p``).
+* :func:`bogdanov_takens` -- (kind ``bogdanov-takens``) on a Hopf curve, ``g = omega``: the Hopf pair
   ``+-i omega`` merges at 0 (``omega -> 0``).  Meaningful with the
   regularised Hopf system of a real ``f`` (otherwise ``omega = 0`` is a
   branch point of the system).
-* :func:`zero_hopf` -- on a Hopf curve, ``g = Re f(0; p)``, the fold test
+* :func:`zero_hopf` -- (kind ``zero-hopf``) on a Hopf curve, ``g = Re f(0; p)``, the fold test
   function: a real root crosses 0 while ``+-i omega`` sit on the axis.  At a
   zero of both ``g`` and ``omega`` the point is Bogdanov-Takens instead; the
   record's ``data["omega"]`` tells the two apart.
@@ -27,6 +28,7 @@ from __future__ import annotations
 from typing import Callable
 
 from ..continuation import Event
+from ..continuation.special import SpecialKind
 from .blocks import cf_values
 
 __all__ = ["turning_point", "bogdanov_takens", "zero_hopf", "type_change"]
@@ -35,7 +37,8 @@ __all__ = ["turning_point", "bogdanov_takens", "zero_hopf", "type_change"]
 def turning_point(system, name: str) -> Event:
     """Turning point of the curve in the unknown ``name`` (tangent component sign change)."""
     j = system.index(name)
-    return Event(f"turning_point[{name}]", lambda x, t: t[j], uses_tangent=True)
+    return Event(SpecialKind.TURNING_POINT, lambda x, t: t[j], uses_tangent=True,
+                 data={"parameter": str(name), "coordinate": j})
 
 
 def _frequency(system, omega):
@@ -50,7 +53,7 @@ def _frequency(system, omega):
 def bogdanov_takens(system, omega: str | None = None) -> Event:
     """Bogdanov-Takens point on a Hopf curve: ``g = omega`` changes sign."""
     omega, j = _frequency(system, omega)
-    return Event("bogdanov_takens", lambda x: x[j])
+    return Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j])
 
 
 def zero_hopf(system, cf, omega: str | None = None) -> Event:
@@ -64,7 +67,7 @@ def zero_hopf(system, cf, omega: str | None = None) -> Event:
     def g(x):
         return complex(cf(0.0, cf_values(cf, system.values(x)))).real
 
-    return Event("zero_hopf", g, classify=lambda x, t: {"omega": float(x[j])})
+    return Event(SpecialKind.ZERO_HOPF, g, classify=lambda x, t: {"omega": float(x[j])})
 
 
 def type_change(system, kind: str, function: Callable, *, terminal: bool = False) -> Event:

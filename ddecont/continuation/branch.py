@@ -1,4 +1,5 @@
-"""The result of a continuation: :class:`Branch` and its :class:`SpecialPoint` records.
+"""The result of a continuation: :class:`Branch` and its :class:`SpecialPoint` records
+(:mod:`.special`; ``SpecialPoint``, ``SpecialKind`` and ``Status`` are re-exported here).
 
 A branch is a polyline ``points[0], points[1], ...`` on the curve
 ``F(x) = 0`` in R^(n+1), with for every point its oriented unit tangent, the
@@ -12,190 +13,12 @@ from __future__ import annotations
 
 import json
 import os
-from enum import Enum
 
 import numpy as np
 
+from .special import STATUSES, SpecialKind, SpecialPoint, Status, float_list
+
 __all__ = ["Branch", "SpecialPoint", "SpecialKind", "Status", "STATUSES", "join"]
-
-
-class Status(str, Enum):
-    """How a computation ended (a branch, a curve, a located point).
-
-    Branch and curve statuses: ``running`` (while written), ``completed``,
-    ``bounds`` (left the box), ``max_steps``, ``closed_loop``, ``failed``
-    (corrector failure), ``singular`` (the model is not defined there: a
-    division by zero, a closed-form equilibrium turning complex).  Point
-    statuses: ``located`` (Newton in double precision), ``refined`` (mpmath to
-    the digits claimed), ``not_converged``.  Members are strings, so they
-    compare equal to (and serialise as) their values.
-    """
-
-    RUNNING = "running"
-    COMPLETED = "completed"
-    BOUNDS = "bounds"
-    MAX_STEPS = "max_steps"
-    CLOSED_LOOP = "closed_loop"
-    FAILED = "failed"
-    SINGULAR = "singular"
-    LOCATED = "located"
-    REFINED = "refined"
-    NOT_CONVERGED = "not_converged"
-
-    def __str__(self):
-        return self.value
-
-
-class SpecialKind(str, Enum):
-    """Kinds of special points, spelt as in the JSON ``type`` keys."""
-
-    TURNING_POINT = "turning-point"
-    HOPF = "hopf"
-    FOLD = "fold"
-    BOGDANOV_TAKENS = "bogdanov-takens"
-    ZERO_HOPF = "zero-hopf"
-    DOUBLE_HOPF = "double-hopf"
-    GENERALIZED_HOPF = "generalized-hopf"
-    TYPE_CHANGE = "type-change"
-    CUSP = "cusp"
-
-    def __str__(self):
-        return self.value
-
-
-#: Every status a continuation can end with.
-STATUSES = ("running", "completed", "bounds", "max_steps", "closed_loop", "failed", "singular")
-
-
-def _floats(a):
-    return [float(v) for v in np.asarray(a, dtype=float).ravel()]
-
-
-class SpecialPoint:
-    """A located special point (event, turning point, boundary hit, bifurcation ...).
-
-    One type for every special point: the continuation driver records events
-    with ``kind``/``index``/``point``/``value``; analyses that know more
-    (a Hopf point of an equilibrium branch, a double-Hopf point of two curves)
-    add the named parameter values, frequencies, unstable counts on both
-    sides, residual, status and decimal strings, and :meth:`to_record` gives
-    the flat JSON object of the model-file commands.
-
-    Attributes
-    ----------
-    kind : str or SpecialKind
-        Its type, e.g. ``"turning_point[1]"``, ``"bounds[0]"`` (driver events) or a
-        :class:`SpecialKind` (``"hopf"``, ``"bogdanov-takens"``, ...).
-    index : int
-        Position in the branch: ``branch.points[index]`` is this point.
-    point : ndarray (n+1,)
-    value : float
-        The test function at the located point (``~0``).
-    tangent : ndarray (n+1,)
-    arclength : float
-        Pseudo-arclength from the branch start.
-    data : dict
-        Anything else a detector wants to record (JSON-able).
-    params : dict
-        Named parameter values ``{name: float}`` (and equilibrium coordinates
-        under ``state``).
-    state : dict
-        Equilibrium ``{variable: float}`` at the point (empty if not known).
-    omegas : list of float
-        Frequencies on the imaginary axis (Hopf: one, double-Hopf: two).
-    unstable_before, unstable_after : int or None
-        Unstable-root counts on both sides (in the direction of the branch or
-        curve; for a codimension-two point, ``sides`` may carry more).
-    residual : float
-        ``max|F|`` of the defining system at the point.
-    status : Status
-    decimals : dict
-        ``{name: decimal string}`` when refined in mpmath.
-    """
-
-    def __init__(self, kind, index, point, value, tangent=None, arclength=float("nan"),
-                 data=None, *, params=None, state=None, omegas=(), unstable_before=None,
-                 unstable_after=None, residual=float("nan"), status=Status.LOCATED,
-                 decimals=None):
-        try:
-            kind = SpecialKind(kind)
-        except ValueError:
-            kind = str(kind)
-        self.kind = kind
-        self.params = {k: float(v) for k, v in dict(params or {}).items()}
-        self.state = {k: float(v) for k, v in dict(state or {}).items()}
-        self.omegas = [float(w) for w in omegas]
-        self.unstable_before = None if unstable_before is None else int(unstable_before)
-        self.unstable_after = None if unstable_after is None else int(unstable_after)
-        self.residual = float(residual)
-        self.status = Status(status)
-        self.decimals = dict(decimals or {})
-        self.index = int(index)
-        self.point = np.asarray(point, dtype=float)
-        self.value = float(value)
-        self.tangent = None if tangent is None else np.asarray(tangent, dtype=float)
-        self.arclength = float(arclength)
-        self.data = dict(data or {})
-
-    def __repr__(self):
-        pt = ", ".join(f"{v:.6g}" for v in self.point)
-        return f"SpecialPoint({self.kind!r}, index={self.index}, point=[{pt}], value={self.value:.2g})"
-
-    def moved(self, index, tangent, arclength) -> "SpecialPoint":
-        """A copy at another place of a (joined) branch."""
-        out = SpecialPoint.from_dict(self.to_dict())
-        out.index, out.arclength = int(index), float(arclength)
-        out.tangent = None if tangent is None else np.asarray(tangent, dtype=float)
-        return out
-
-    @property
-    def omega(self):
-        """The (first) frequency, or ``None``."""
-        return self.omegas[0] if self.omegas else None
-
-    def to_dict(self) -> dict:
-        out = {"kind": str(self.kind), "index": self.index, "point": _floats(self.point),
-               "value": self.value,
-               "tangent": None if self.tangent is None else _floats(self.tangent),
-               "arclength": self.arclength, "data": self.data}
-        if self.params or self.state or self.omegas or self.decimals \
-                or self.unstable_before is not None or self.status != Status.LOCATED:
-            out.update({"params": self.params, "state": self.state, "omegas": self.omegas,
-                        "unstable_before": self.unstable_before,
-                        "unstable_after": self.unstable_after, "residual": self.residual,
-                        "status": str(self.status), "decimals": self.decimals})
-        return out
-
-    def to_record(self) -> dict:
-        """Flat JSON object: ``type``, the parameter and variable names as keys, ``omega``
-        (one frequency) or ``omegas`` (several), ``unstable_before``/``unstable_after``,
-        ``residual``, ``status``, and ``decimals`` when refined."""
-        out = {"type": str(self.kind), **self.params, **self.state}
-        if len(self.omegas) == 1:
-            out["omega"] = self.omegas[0]
-        elif self.omegas:
-            out["omegas"] = list(self.omegas)
-        out.update({"unstable_before": self.unstable_before,
-                    "unstable_after": self.unstable_after, "residual": self.residual,
-                    "status": str(self.status)})
-        if self.decimals:
-            out["decimals"] = dict(self.decimals)
-        for k, v in self.data.items():
-            out.setdefault(k, v)
-        return out
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "SpecialPoint":
-        return cls(d["kind"], d["index"], d["point"], d["value"], d.get("tangent"),
-                   d.get("arclength", float("nan")), d.get("data"),
-                   params=d.get("params"), state=d.get("state"), omegas=d.get("omegas", ()),
-                   unstable_before=d.get("unstable_before"),
-                   unstable_after=d.get("unstable_after"),
-                   residual=d.get("residual", float("nan")),
-                   status=d.get("status", "located"), decimals=d.get("decimals"))
-
-    def __eq__(self, other):
-        return isinstance(other, SpecialPoint) and self.to_dict() == other.to_dict()
 
 
 class Branch:
@@ -265,11 +88,15 @@ class Branch:
         """The values of one coordinate along the branch."""
         return self.points[:, self.index_of(coordinate)]
 
-    def special(self, kind: str | None = None) -> list:
-        """Special points, all or those whose kind starts with ``kind``."""
-        if kind is None:
-            return list(self.events)
-        return [e for e in self.events if e.kind == kind or e.kind.startswith(kind + "[")]
+    def special(self, kind=None, parameter=None) -> list:
+        """Special points: all, or those of ``kind`` and (if given) in ``parameter``.
+
+        ``parameter`` is a coordinate name or index (a turning point's or boundary
+        hit's ``data["parameter"]``/``data["coordinate"]``).  ``kind`` may also be
+        an older spelling, ``"turning_point[a]"``, ``"zero_hopf"``, ``"bounds[1]"``
+        (:func:`~ddecont.continuation.special.parse_kind`).
+        """
+        return [e for e in self.events if e.matches(kind, parameter)]
 
     def arclength(self) -> np.ndarray:
         """Cumulative chord length along the polyline."""
@@ -282,7 +109,7 @@ class Branch:
     def __repr__(self):
         kinds: dict = {}
         for e in self.events:
-            kinds[e.kind] = kinds.get(e.kind, 0) + 1
+            kinds[e.label] = kinds.get(e.label, 0) + 1
         ev = ", ".join(f"{k} x{v}" for k, v in kinds.items()) or "none"
         names = f", names={list(self.names)}" if self.names else ""
         return (f"Branch({len(self)} points in R^{self.points.shape[1]}{names}, "
@@ -292,9 +119,9 @@ class Branch:
     def to_dict(self) -> dict:
         return {"format": "ddecont.Branch/1",
                 "names": None if self.names is None else list(self.names),
-                "points": [_floats(p) for p in self.points],
-                "tangents": [_floats(t) for t in self.tangents],
-                "steps": _floats(self.steps), "residuals": _floats(self.residuals),
+                "points": [float_list(p) for p in self.points],
+                "tangents": [float_list(t) for t in self.tangents],
+                "steps": float_list(self.steps), "residuals": float_list(self.residuals),
                 "iterations": [int(i) for i in self.iterations],
                 "events": [e.to_dict() for e in self.events],
                 "status": self.status, "message": self.message, "meta": self.meta}
@@ -360,7 +187,7 @@ class Branch:
         if events:
             for e in self.events:
                 ax.plot(e.point[i], e.point[j], "o", ms=5, color="k")
-                ax.annotate(e.kind, (e.point[i], e.point[j]), fontsize=7,
+                ax.annotate(e.label, (e.point[i], e.point[j]), fontsize=7,
                             xytext=(3, 3), textcoords="offset points")
         if self.names:
             ax.set_xlabel(self.names[i])

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import ContinuationError
 from .branch import Branch, join
+from .special import SpecialKind
 from .corrector import gauss_newton
 from .events import Event
 from .linalg import SingularJacobian, as_residual, finite_difference_jacobian, tangent_vector
@@ -73,14 +74,18 @@ def normalise_bounds(bounds, size: int, names=None) -> list:
     return out
 
 
-def _bound_events(bounds) -> list:
-    """Terminal events ``g = x_i - hi`` and ``g = lo - x_i`` (positive outside)."""
+def _bound_events(bounds, names=None) -> list:
+    """Terminal events ``g = x_i - hi`` and ``g = lo - x_i`` (positive outside), of kind
+    ``bounds`` with ``data`` ``parameter`` (the name, or ``str(i)``), ``coordinate`` ``i``
+    and ``side`` (``"lo"``/``"hi"``)."""
     evs = []
     for i, lo, hi in bounds:
-        if math.isfinite(hi):
-            evs.append(Event(f"bounds[{i}]", lambda x, i=i, hi=hi: x[i] - hi, terminal=True))
-        if math.isfinite(lo):
-            evs.append(Event(f"bounds[{i}]", lambda x, i=i, lo=lo: lo - x[i], terminal=True))
+        par = str(i) if names is None else str(names[i])
+        for side, end, g in (("hi", hi, lambda x, i=i, hi=hi: x[i] - hi),
+                             ("lo", lo, lambda x, i=i, lo=lo: lo - x[i])):
+            if math.isfinite(end):
+                evs.append(Event(SpecialKind.BOUNDS, g, terminal=True,
+                                 data={"parameter": par, "coordinate": i, "side": side}))
     return evs
 
 
@@ -154,8 +159,9 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
         Test functions located along the branch (special points in ``branch.events``).
     bounds : mapping or sequence, optional
         Parameter box (:func:`normalise_bounds`); the crossing of its boundary is
-        located, appended as the last point (kind ``"bounds[i]"``) and ends the
-        run with status ``"bounds"``.  The start must lie inside the box.
+        located, appended as the last point (kind ``"bounds"``, ``data["coordinate"]``
+        ``i``) and ends the run with status ``"bounds"``.  The start must lie inside
+        the box.
     names : sequence of str, optional
         Coordinate names; ``bounds`` may then use names.
     callback : callable, optional
@@ -183,7 +189,7 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
     p = DEFAULT_PARAMETERS if params is None else params
     x0, jac, jac_kind = _check_inputs(F, x0, jac, p, names, events)
     box = normalise_bounds(bounds, x0.size, names)
-    run = ContinuationRun(F, jac, p, list(events), _bound_events(box))
+    run = ContinuationRun(F, jac, p, list(events), _bound_events(box, names))
     x, t, start = _start(F, jac, x0, p, box, direction)
     meta = dict(meta or {})
     meta.setdefault("jacobian", jac_kind)
@@ -191,32 +197,9 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
     rec = _Recorder(None if names is None else tuple(names), meta)
     rec.add(x, t, 0.0, start.residual, start.iterations, 0.0)
     run.begin(x, t)
-    status, message = "max_steps", f"step budget of {p.max_steps} steps used"
-
-    def save():
-        if checkpoint is not None:
-            rec.branch("running", f"checkpoint after {run.accepted} steps").save(checkpoint)
-
+    save = _saver(rec, run, checkpoint)
     try:
-        while run.accepted < p.max_steps:
-            res, t_new, d, reason = run.try_step()
-            if reason is not None:
-                if not run.reject():
-                    status = "failed"
-                    message = (f"corrector failed at the minimum step h_min={p.h_min:g} near "
-                               f"x={run.x.tolist()} after {run.accepted} steps: {reason}")
-                    break
-                continue
-            end = run.accept(res, t_new, d, rec)
-            if end is not None:
-                status, message = end
-                break
-            if callback is not None and callback(rec.branch("running"), run.accepted):
-                status = "completed"
-                message = f"stopped by callback after {run.accepted} steps"
-                break
-            if checkpoint is not None and run.accepted % p.checkpoint_every == 0:
-                save()
+        status, message = _steps(run, rec, p, callback, checkpoint, save)
     except KeyboardInterrupt:
         save()
         raise
@@ -224,6 +207,33 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
     if checkpoint is not None:
         branch.save(checkpoint)
     return branch
+
+
+def _saver(rec, run, checkpoint):
+    def save():
+        if checkpoint is not None:
+            rec.branch("running", f"checkpoint after {run.accepted} steps").save(checkpoint)
+    return save
+
+
+def _steps(run, rec, p, callback, checkpoint, save):
+    """Step until the run ends; ``(status, message)``."""
+    while run.accepted < p.max_steps:
+        res, t_new, d, reason = run.try_step()
+        if reason is not None:
+            if not run.reject():
+                return "failed", (f"corrector failed at the minimum step h_min={p.h_min:g} "
+                                  f"near x={run.x.tolist()} after {run.accepted} steps: "
+                                  f"{reason}")
+            continue
+        end = run.accept(res, t_new, d, rec)
+        if end is not None:
+            return end
+        if callback is not None and callback(rec.branch("running"), run.accepted):
+            return "completed", f"stopped by callback after {run.accepted} steps"
+        if checkpoint is not None and run.accepted % p.checkpoint_every == 0:
+            save()
+    return "max_steps", f"step budget of {p.max_steps} steps used"
 
 
 def _check_inputs(F, x0, jac, p, names, events):

@@ -22,6 +22,7 @@ from scipy.optimize import brentq
 
 from .corrector import bordered_newton
 from .linalg import SingularJacobian, tangent_vector
+from .special import SpecialKind, as_kind
 
 __all__ = ["Event", "LocatedEvent", "turning_point_event", "locate_on_step"]
 
@@ -31,8 +32,10 @@ class Event:
 
     Parameters
     ----------
-    kind : str
-        Label recorded in the :class:`~ddecont.continuation.branch.SpecialPoint`.
+    kind : SpecialKind or str
+        Kind recorded in the :class:`~ddecont.continuation.special.SpecialPoint`
+        (a :class:`~ddecont.continuation.special.SpecialKind` when it is one, old
+        spellings such as ``"zero_hopf"`` included; otherwise the user's label).
     function : callable
         ``g(x) -> float``, or ``g(x, t) -> float`` when ``uses_tangent``.
     uses_tangent : bool
@@ -42,17 +45,22 @@ class Event:
         ``"completed"``).
     classify : callable, optional
         ``classify(x, t) -> dict`` of extra data recorded with the point.
+    data : dict, optional
+        Fixed data recorded with every point of this event (e.g. a turning
+        point's ``{"parameter": name, "coordinate": index}``).
     """
 
-    def __init__(self, kind: str, function: Callable, *, uses_tangent: bool = False,
-                 terminal: bool = False, classify: Callable | None = None):
+    def __init__(self, kind, function: Callable, *, uses_tangent: bool = False,
+                 terminal: bool = False, classify: Callable | None = None,
+                 data: dict | None = None):
         if not callable(function):
             raise ValueError(f"event {kind!r}: function must be callable")
-        self.kind = str(kind)
+        self.kind = as_kind(kind)
         self.function = function
         self.uses_tangent = bool(uses_tangent)
         self.terminal = bool(terminal)
         self.classify = classify
+        self.data = dict(data or {})
 
     def __call__(self, x, t) -> float:
         v = self.function(x, t) if self.uses_tangent else self.function(x)
@@ -60,17 +68,23 @@ class Event:
 
     def __repr__(self):
         flags = ", terminal" if self.terminal else ""
-        return f"Event({self.kind!r}{flags})"
+        par = self.data.get("parameter")
+        label = str(self.kind) if par is None else f"{self.kind}[{par}]"
+        return f"Event({label!r}{flags})"
 
 
 def turning_point_event(index: int, name: str | None = None) -> Event:
     """Turning point (fold of the curve) in coordinate ``index``: ``g = t[index]``.
 
     At a turning point with respect to ``x[index]`` the tangent is orthogonal
-    to that axis, so the tangent component changes sign there.
+    to that axis, so the tangent component changes sign there.  The points are of
+    kind ``turning-point`` with ``data["parameter"]`` = ``name`` (default
+    ``str(index)``) and ``data["coordinate"]`` = ``index``.
     """
+    index = int(index)
     label = name if name is not None else str(index)
-    return Event(f"turning_point[{label}]", lambda x, t: t[index], uses_tangent=True)
+    return Event(SpecialKind.TURNING_POINT, lambda x, t: t[index], uses_tangent=True,
+                 data={"parameter": str(label), "coordinate": index})
 
 
 class LocatedEvent(NamedTuple):

@@ -14,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .branch import SpecialPoint
+from .special import SpecialKind, SpecialPoint
 from .corrector import bordered_newton
 from .events import Event, LocatedEvent, locate_on_step
 from .linalg import SingularJacobian, tangent_vector
@@ -127,11 +127,11 @@ class ContinuationRun:
         self.accepted += 1
         if stop is not None:
             self.s_total += stop.at.s
-            kind = stop.event.kind
-            if kind.startswith("bounds"):
-                i = int(kind[7:-1])
+            ev = stop.event
+            if ev.kind == SpecialKind.BOUNDS:
+                i = ev.data["coordinate"]
                 return "bounds", f"left the parameter box at x[{i}] = {stop.at.x[i]:.12g}"
-            return "completed", f"terminal event {kind!r}"
+            return "completed", f"terminal event {str(ev.kind)!r}"
         self.s_total += s_end
         if closing:
             return "closed_loop", (f"returned to the start point after {self.accepted} steps "
@@ -145,7 +145,7 @@ def record_hits(rec, hits, s_end, s_total, x_new, t_new, res):
     """Append the step's event points and its end point to ``rec``; the terminal hit, if any."""
     def record(idx, hit):
         at, e = hit
-        data = {"located": at.located, "message": at.message}
+        data = {"located": at.located, "message": at.message, **e.data}
         if e.classify is not None:
             data.update(e.classify(at.x, at.t))
         rec.events.append(SpecialPoint(e.kind, idx, at.x, at.value, at.t, s_total + at.s, data))
