@@ -32,18 +32,19 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from .._result import JsonResult
 from ..continuation import ContinuationParameters
 from ..continuation.branch import SpecialKind, SpecialPoint, Status
 from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
 from ..roots.unstable import count_unstable_grid
+from .curve_result import BifurcationCurve, CurveSet
 from .detection import turning_point
 from .double_hopf import intersect_polylines
 from .systems import double_hopf_system
 
-__all__ = ["BifurcationCurve", "CurveSet", "search_curves", "batch_counts", "SIDE_EPS"]
+__all__ = ["BifurcationCurve", "CurveSet", "search_curves", "curve_set", "batch_counts",
+           "SIDE_EPS"]
 
 #: Offset (relative to the box size) of the side-count points.
 SIDE_EPS = 1e-4
@@ -51,46 +52,6 @@ SIDE_EPS = 1e-4
 CUSP_TOL = 1e-4
 #: A start closer than this (relative to the box) to a computed curve lies on it.
 ON_CURVE_TOL = 2e-4
-
-
-class BifurcationCurve:
-    """One continued curve: ``branch`` (a Branch), ``records`` (dicts per point), status."""
-
-    def __init__(self, index, kind, branch, records, status, message):
-        self.index, self.kind, self.branch = int(index), kind, branch
-        self.records = list(records)
-        self.status, self.message = Status(status), str(message)
-
-    def to_dict(self) -> dict:
-        return {"curve": self.index, "kind": self.kind, "status": str(self.status),
-                "message": self.message, "points": self.records}
-
-    def __repr__(self):
-        return (f"BifurcationCurve({self.kind} #{self.index}, {len(self.records)} points, "
-                f"status={self.status.value!r})")
-
-
-class CurveSet(JsonResult):
-    """All curves of one kind in a box, with their special points."""
-
-    def __init__(self, kind, p1, p2, box, fixed, curves, special_points, status, message):
-        self.kind, self.p1, self.p2 = kind, p1, p2
-        self.box = tuple(tuple(float(v) for v in b) for b in box)
-        self.fixed = dict(fixed)
-        self.curves, self.special_points = list(curves), list(special_points)
-        self.status, self.message = Status(status), str(message)
-
-    def __repr__(self):
-        kinds = ", ".join(str(s.kind) for s in self.special_points) or "none"
-        return (f"CurveSet({self.kind!r} in ({self.p1}, {self.p2}), {len(self.curves)} "
-                f"curve(s), special points: {kinds})")
-
-    def to_dict(self) -> dict:
-        return {"kind": self.kind, "free": [self.p1, self.p2], "fixed": self.fixed,
-                "box": {self.p1: list(self.box[0]), self.p2: list(self.box[1])},
-                "curves": [c.to_dict() for c in self.curves],
-                "special_points": [s.to_record() for s in self.special_points],
-                "status": str(self.status), "message": self.message}
 
 
 def _scale(box):
@@ -117,7 +78,10 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
                   side_values: Callable | None = None,
                   params: ContinuationParameters | None = None,
                   g_test: Callable | None = None,
-                  progress: Callable[[str], None] | None = None) -> CurveSet:
+                  progress: Callable[[str], None] | None = None,
+                  done: Sequence[BifurcationCurve] = (),
+                  on_curve: Callable[[BifurcationCurve], None] | None = None,
+                  more_starts: Callable[[list], Sequence[dict]] | None = None) -> CurveSet:
     """Continue every curve through ``starts`` inside ``box``.
 
     Parameters
@@ -138,6 +102,16 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
     g_test : callable, optional
         ``g_test(values, order) -> float``: ``g^(order)(0)`` of the deflated function
         (zero-Hopf: order 0; Bogdanov-Takens on a fold curve: order 1).
+    done : sequence of BifurcationCurve
+        Curves finished by an earlier run of the same request (a resume file):
+        they come first, in their order, and the starts on them are skipped.
+    on_curve : callable, optional
+        ``on_curve(curve)`` once each new curve is finished (with its records),
+        e.g. to append it to a resume file.
+    more_starts : callable, optional
+        ``more_starts(curves) -> starts``, called once after ``starts`` are done with
+        the curves so far: further starts, continued in the same way (e.g. on the
+        curves the scan lines missed, :mod:`ddecont.bifurcation.isolas`).
     """
     (p1, lo1, hi1), (p2, lo2, hi2) = box
     boxr = ((lo1, hi1), (lo2, hi2))
@@ -147,25 +121,30 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
     p = params or ContinuationParameters(h_initial=0.2 * h, h_min=1e-9 * h, h_max=h,
                                          max_steps=4000, closed_loop_tol=0.5)
     events = _events(system, kind, p1, p2, g_test)
-    curves = []
-    for st in starts:
-        xy = (st[p1], st[p2])
-        if any(_on_curve(system, c, st, xy, i1, i2, scale) for c in curves):
-            continue
-        try:
-            br = system.continue_curve(st, both_ways=True, events=events, params=p,
-                                       bounds={p1: (lo1, hi1), p2: (lo2, hi2)})
-        except (ContinuationError, ValueError, ArithmeticError) as exc:
-            if progress:
-                progress(f"start {p1} = {xy[0]:.6g}, {p2} = {xy[1]:.6g} not continued: {exc}")
-            continue
-        status = Status.COMPLETED if br.status in ("bounds", "completed") else Status(br.status)
-        c = BifurcationCurve(len(curves), kind, br, [], status, br.message)
-        curves.append(c)
-        if progress:
-            progress(f"{kind} curve {c.index}: {len(br)} points ({br.status})")
-    for c in curves:
-        c.records = _records(system, c, cf, side_values, p1, p2, scale)
+    curves = list(done)
+    for batch in (starts, None):
+        if batch is None:
+            if more_starts is None:
+                break
+            batch = more_starts(list(curves))
+        for st in batch:
+            c = _curve_from(system, kind, st, curves, events, p, (p1, lo1, hi1),
+                            (p2, lo2, hi2), scale, progress)
+            if c is None:
+                continue
+            c.records = _records(system, c, cf, side_values, p1, p2, scale)
+            curves.append(c)
+            if on_curve is not None:
+                on_curve(c)
+    return curve_set(system, kind, curves, box)
+
+
+def curve_set(system, kind, curves, box) -> CurveSet:
+    """The :class:`CurveSet` of finished ``curves``: their special points, double-Hopf
+    crossings (Hopf), deduplicated, and the overall status."""
+    (p1, lo1, hi1), (p2, lo2, hi2) = box
+    boxr = ((lo1, hi1), (lo2, hi2))
+    scale = _scale(boxr)
     special = []
     for c in curves:
         special += _curve_points(system, c, kind, p1, p2, scale)
@@ -180,6 +159,28 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
         msg = (f"{len(curves)} {kind} curve(s)" + (f"; {len(bad)} ended early: " +
                "; ".join(c.message for c in bad) if bad else ""))
     return CurveSet(kind, p1, p2, boxr, system.fixed, curves, special, status, msg)
+
+
+def _curve_from(system, kind, st, curves, events, p, b1, b2, scale, progress):
+    """The curve through the start ``st`` (both ways), or None when ``st`` lies on one of
+    ``curves`` already or cannot be continued."""
+    (p1, lo1, hi1), (p2, lo2, hi2) = b1, b2
+    i1, i2 = system.index(p1), system.index(p2)
+    xy = (st[p1], st[p2])
+    if any(_on_curve(system, c, st, xy, i1, i2, scale) for c in curves):
+        return None
+    try:
+        br = system.continue_curve(st, both_ways=True, events=events, params=p,
+                                   bounds={p1: (lo1, hi1), p2: (lo2, hi2)})
+    except (ContinuationError, ValueError, ArithmeticError) as exc:
+        if progress:
+            progress(f"start {p1} = {xy[0]:.6g}, {p2} = {xy[1]:.6g} not continued: {exc}")
+        return None
+    status = Status.COMPLETED if br.status in ("bounds", "completed") else Status(br.status)
+    c = BifurcationCurve(len(curves), kind, br, [], status, br.message)
+    if progress:
+        progress(f"{kind} curve {c.index}: {len(br)} points ({br.status})")
+    return c
 
 
 def _on_curve(system, c, st, xy, i1, i2, scale):

@@ -36,6 +36,7 @@ from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
 from .blocks import EquationBlock, fold_block, hopf_block
 from .equilibrium_result import EquilibriumBranch, EquilibriumResult
+from .frequency_guess import hopf_frequency_guesses
 from .systems import DefiningSystem
 
 __all__ = ["find_equilibria", "continue_equilibria", "EquilibriumBranch",
@@ -140,7 +141,10 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
                         variables: Sequence[str] | None = None,
                         starts_hi: Sequence[Sequence[float]] = (),
                         params: ContinuationParameters | None = None,
-                        progress: Callable[[str], None] | None = None) -> EquilibriumResult:
+                        progress: Callable[[str], None] | None = None,
+                        done: Sequence[EquilibriumBranch] = (),
+                        on_branch: Callable[[EquilibriumBranch], None] | None = None
+                        ) -> EquilibriumResult:
     """Continue every branch of equilibria through ``starts`` (states at ``P = lo``).
 
     Parameters
@@ -165,6 +169,11 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
         Values of the other parameters.
     variables : sequence of str, optional
         Names to report the state under (default ``state``).
+    done : sequence of EquilibriumBranch
+        Branches finished by an earlier run of the same request (a resume file):
+        they come first, in their order, and the starts on them are skipped.
+    on_branch : callable, optional
+        ``on_branch(branch)`` once each new branch is finished (analysed).
 
     Returns
     -------
@@ -177,7 +186,7 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
     w = hi - lo
     p = params or ContinuationParameters(h_initial=0.004 * w, h_min=1e-9 * w, h_max=0.03 * w,
                                          max_steps=3000)
-    branches, skipped = [], []
+    branches, skipped = list(done), []
     for x0, at, sign in [(x, lo, 1.0) for x in starts] + [(x, hi, -1.0) for x in starts_hi]:
         y0 = np.concatenate([np.asarray(x0, dtype=float), [at]])
         scale = np.concatenate([1 + np.abs(y0[:-1]), [1 + abs(at)]])
@@ -195,6 +204,8 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
                 continue
             _analyse(cf, prob, b, progress)
         branches.append(b)
+        if on_branch is not None:
+            on_branch(b)
         if progress:
             progress(f"branch {name}: {len(b.branch)} points, {b.status.value} ({b.message})")
     statuses = {b.status for b in branches}
@@ -312,23 +323,6 @@ def _fold_point(cf, prob, b, ev):
                         params={prob.free: y[-1]}, state=dict(zip(prob.state, y[:-1])),
                         unstable_before=before, unstable_after=after, residual=res,
                         status=status)
-
-
-def hopf_frequency_guesses(cf, values, k: int = 3, n: int = 800) -> list:
-    """Starting frequencies for a Hopf point near ``values``: the ``k`` deepest local
-    minima of ``|g(i omega)| / (1 + omega)^d`` on ``omega in (0, 1.05 rho]`` (``g`` the
-    deflated function, ``rho`` the modulus bound, ``d`` the degree in ``lam``)."""
-    try:
-        rho = cf.modulus_bound(values)
-        w = np.linspace(rho / n, 1.05 * rho, n)
-        deg = len(cf._bound_parts[0]) - 1
-        f = np.abs(cf.deflated(1j * w, values)) / (1 + w) ** deg
-    except (ValueError, ArithmeticError):
-        return []
-    f = np.where(np.isfinite(f), f, np.inf)
-    inner = np.flatnonzero((f[1:-1] <= f[:-2]) & (f[1:-1] <= f[2:])) + 1
-    cand = sorted(inner.tolist() + ([0] if f[0] < f[1] else []), key=lambda i: f[i])
-    return [float(w[i]) for i in cand[:k]]
 
 
 def _fold_in_p(square, y0, lo, hi):

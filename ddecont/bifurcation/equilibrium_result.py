@@ -4,7 +4,7 @@ from __future__ import annotations
 
 
 from .._result import JsonResult
-from ..continuation.branch import Status
+from ..continuation.branch import Branch, SpecialPoint, Status
 
 __all__ = ["EquilibriumBranch", "EquilibriumResult"]
 
@@ -32,6 +32,27 @@ class EquilibriumBranch:
         self.unstable = list(unstable)
         self.special_points = list(special_points)
         self.status, self.message = Status(status), str(message)
+
+    def to_resume(self) -> dict:
+        """Everything to rebuild it exactly (:meth:`from_resume`)."""
+        return {"name": self.name, "branch": self.branch.to_dict(), "unstable": self.unstable,
+                "special_points": [s.to_dict() for s in self.special_points],
+                "status": str(self.status), "message": self.message}
+
+    @classmethod
+    def from_resume(cls, d: dict) -> "EquilibriumBranch":
+        """From :meth:`to_resume` as read back from a (possibly damaged) file: raises
+        ``ValueError``/``KeyError``/``TypeError`` for anything malformed."""
+        br = Branch.from_dict(d["branch"])
+        u = d["unstable"]
+        if not isinstance(u, list) or len(u) != len(br) or not all(
+                v is None or (isinstance(v, int) and not isinstance(v, bool) and v >= 0)
+                for v in u):
+            raise ValueError("unstable counts do not match the branch")
+        if not isinstance(d["name"], str) or not isinstance(d["message"], str):
+            raise TypeError("name and message must be strings")
+        return cls(d["name"], br, u, [SpecialPoint.from_dict(s) for s in d["special_points"]],
+                   d["status"], d["message"])
 
     def __repr__(self):
         sp_ = ", ".join(str(s.kind) for s in self.special_points) or "none"

@@ -33,7 +33,7 @@ def register(sub) -> None:
     from .model_commands import add_model_options
 
     add_model_options(p, ("--model", "--set", "--free", "--range", "--p2-max", "--p2-min", "--n",
-                          "--envelope", "--plot"))
+                          "--envelope", "--plot", "--resume", "--isola-grid"))
     p.set_defaults(func=run)
 
 
@@ -69,7 +69,7 @@ def run(args) -> int:
 
         refuse_flags(args, SWARM_FLAGS, model=True)
         return run_curve_model(args)
-    refuse_flags(args, MODEL_FLAGS, model=False)
+    refuse_flags(args, MODEL_FLAGS + ("resume", "isola_grid"), model=False)
     check_out(args)
     from ..models.swarm.curves import swarm_curve
 

@@ -37,7 +37,16 @@ _OPTIONS = {
     "--envelope": dict(action="store_true",
                        help="print only the stability-deciding view (lowest P2 per P1)"),
     "--plot": dict(metavar="FILE", help="draw the result (png, svg or pdf)"),
+    "--isola-grid": dict(type=int, default=None, metavar="N",
+                         help="grid points per parameter of the check for closed curves that "
+                              "no scan line meets (default 17; 0: no check; a loop holding no "
+                              "grid point can be missed)"),
+    "--resume": dict(metavar="FILE", default=None,
+                     help="JSON-lines file: each finished curve is appended as it is done; "
+                          "rerunning the same request with the same FILE reuses them"),
 }
+#: Largest ``--isola-grid``: N**2 certified counts (about 1 ms each), so 10**6 at most.
+MAX_ISOLA_GRID = 1000
 #: Most roots ``--n-roots`` may ask for (each is a Newton polish; the discretisation grows with K).
 MAX_N_ROOTS = 500
 
@@ -150,8 +159,32 @@ def _curve(args):
         raise ValueError("--free: the two free parameters must differ")
     r = _ranges(args, p1, p2)
     curve = stability_locus(model, args.kind, p1, p2, r[p1], r[p2],
-                            n=25 if args.n is None else args.n, fixed=_params(args), progress=_progress(args, "curve"))
+                            n=25 if args.n is None else args.n, fixed=_params(args),
+                            progress=_progress(args, "curve"), **_resume(args),
+                            **_isolas(args))
     return model, curve
+
+
+def _isolas(args) -> dict:
+    """``isolas``/``n_grid`` keywords from ``--isola-grid N`` (0: no isola check)."""
+    n = getattr(args, "isola_grid", None)
+    if n is None:
+        return {}
+    if n == 0:
+        return {"isolas": False}
+    if not 2 <= n <= MAX_ISOLA_GRID:
+        raise ValueError(f"parameter 'isola-grid' must be 0 or from 2 to {MAX_ISOLA_GRID}, "
+                         f"got {n}")
+    return {"n_grid": n}
+
+
+def _resume(args) -> dict:
+    """``resume``/``model_hash`` keywords from ``--resume FILE`` (the model file's SHA-256)."""
+    path = getattr(args, "resume", None)
+    if not path:
+        return {}
+    from ..resume import file_sha256
+    return {"resume": path, "model_hash": file_sha256(args.model)}
 
 
 def _progress(args, name):
@@ -227,7 +260,7 @@ def run_equilibria_model(args) -> int:
     prog = None if args.quiet else (
         lambda msg: print(f"ddecont model equilibria: {msg}", file=sys.stderr))
     res = equilibria(model, args.free, _free_range(args), guesses=_guesses(args),
-                     params=_params(args), progress=prog)
+                     params=_params(args), progress=prog, **_resume(args))
     if args.plot:
         from ..plotting.models import equilibria_figure, save_plot
         save_plot(equilibria_figure(res), args.plot)
@@ -275,7 +308,8 @@ def register(sub) -> None:
         c.add_argument("model", metavar="FILE")
         add_model_options(c, ("--free", "--range", "--p2-max", "--p2-min", "--n", "--set",
                               "--json") + (("--digits",) if action == "points" else
-                                           ("--envelope", "--plot")))
+                                           ("--envelope", "--plot", "--resume",
+                                            "--isola-grid")))
         c.add_argument("--quiet", action="store_true", help="no progress on stderr")
         c.set_defaults(func=fn)
     e = msub.add_parser("equilibria", help="branches of equilibria in one parameter",
@@ -291,6 +325,9 @@ def register(sub) -> None:
                    help="an extra starting guess at LO (repeatable)")
     e.add_argument("--plot", metavar="FILE", help="draw the branches (png, svg or pdf)")
     e.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    e.add_argument("--resume", metavar="FILE", default=None,
+                   help="JSON-lines file: each finished branch is appended as it is done; "
+                        "rerunning the same request with the same FILE reuses them")
     add_model_options(e, ("--set", "--json"))
     e.set_defaults(func=run_equilibria_model)
     from .model_orbits import add_orbits_parser

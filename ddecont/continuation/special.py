@@ -252,12 +252,16 @@ class SpecialPoint:
 
     @classmethod
     def from_dict(cls, d: dict) -> "SpecialPoint":
-        return cls(d["kind"], d["index"], d["point"], d["value"], d.get("tangent"),
-                   d.get("arclength", float("nan")), d.get("data"),
+        """From :meth:`to_dict` (a ``null`` float, strict JSON's NaN, reads back as NaN)."""
+        def num(key):
+            v = d.get(key)
+            return float("nan") if v is None else v
+
+        return cls(d["kind"], d["index"], d["point"], num("value"), d.get("tangent"),
+                   num("arclength"), d.get("data"),
                    params=d.get("params"), state=d.get("state"), omegas=d.get("omegas", ()),
                    unstable_before=d.get("unstable_before"),
-                   unstable_after=d.get("unstable_after"),
-                   residual=d.get("residual", float("nan")),
+                   unstable_after=d.get("unstable_after"), residual=num("residual"),
                    status=d.get("status", "located"), decimals=d.get("decimals"))
 
     def __eq__(self, other):

@@ -178,7 +178,8 @@ class _Systems:
 
 def stability_locus(model, kind: str, p1: str, p2: str, p1_range, p2_range=(0.0, 10.0), *,
                     n: int = 25, m: int = 41, fixed=None, progress=None,
-                    criticality: bool = True) -> ModelCurve:
+                    criticality: bool = True, resume=None, model_hash=None,
+                    isolas: bool = True, n_grid: int | None = None) -> ModelCurve:
     """The stability-deciding ``kind`` (``"hopf"``/``"fold"``) locus over ``p1_range``,
     as a view of every curve continued in the box (:func:`ddecont.models.curves.model_curves`).
 
@@ -196,6 +197,12 @@ def stability_locus(model, kind: str, p1: str, p2: str, p1_range, p2_range=(0.0,
         points where ``l1`` changes sign (:mod:`ddecont.models.criticality`).
     fixed : mapping, optional
         Values of the other parameters (default: the model's).
+    resume, model_hash : optional
+        A JSON-lines resume file and the model file's hash
+        (:func:`ddecont.models.curves.model_curves`).
+    isolas, n_grid : optional
+        The grid check for closed curves no scan line meets, and its grid size
+        (:func:`ddecont.models.curves.model_curves`).
 
     Returns
     -------
@@ -207,7 +214,8 @@ def stability_locus(model, kind: str, p1: str, p2: str, p1_range, p2_range=(0.0,
     """
     from .curves import envelope, model_curves
     curves = model_curves(model, kind, p1, p2, p1_range, p2_range, params=fixed,
-                          progress=progress)
+                          progress=progress, resume=resume, model_hash=model_hash,
+                          isolas=isolas, n_grid=n_grid)
     points, gaps = envelope(curves, n)
     out = ModelCurve(kind, p1, p2, points, [], curves._systems.fixed, gaps)
     out.curves = curves

@@ -25,9 +25,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..bifurcation.blocks import cf_values
+from ..bifurcation.curve_result import BifurcationCurve
 from ..bifurcation.curve_search import batch_counts, search_curves
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
                                       hopf_frequency_guesses)
+from ..bifurcation.isolas import grid_lines, unexplained_segments
 from ..errors import ContinuationError
 from .parse import ModelError
 
@@ -126,21 +128,10 @@ def _lines(lo, hi, n):
     return [lo, hi] + list(np.linspace(lo, hi, n + 2)[1:-1])
 
 
-def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_lines: int = 3,
-                 progress=None):
-    """Every ``kind`` (``"hopf"``/``"fold"``) curve of ``model`` in the box (a CurveSet).
-
-    The result does not depend on the order of ``p1`` and ``p2`` (the same lines
-    are scanned in both parameters).
-    """
-    from .analysis import _Systems, deflated_at_zero
-    if kind not in ("hopf", "fold"):
-        raise ModelError(f"curve kind must be 'hopf' or 'fold', got {kind!r}")
-    (lo1, hi1), (lo2, hi2) = (tuple(float(v) for v in r) for r in (p1_range, p2_range))
-    if not (lo1 < hi1 and lo2 < hi2) or not np.all(np.isfinite([lo1, hi1, lo2, hi2])):
-        raise ModelError(f"ranges must be finite and increasing: {p1} {list(p1_range)}, "
-                         f"{p2} {list(p2_range)}")
-    S = _Systems(model, p1, p2, dict(params or {}))
+def _scan_starts(S, kind, p1, p2, box, n_lines, progress):
+    """Start points: the ``kind`` points on the box's edges and ``n_lines`` interior lines
+    in each parameter."""
+    (lo1, hi1), (lo2, hi2) = box
     line = _line_closed if S.eq_block is None else _line_numeric
     starts = []
     for free, other, (lo, hi), (olo, ohi) in ((p1, p2, (lo1, hi1), (lo2, hi2)),
@@ -151,6 +142,80 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
             starts += found
             if progress and found:
                 progress(f"{len(found)} {kind} point(s) on the line {other} = {value:.6g}")
+    return starts
+
+
+def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
+    """Starts on the curves the scan lines missed: grid segments whose counts (or signs of
+    ``g(0)``) change with no continued curve crossing them
+    (:func:`ddecont.bifurcation.isolas.unexplained_segments`), each searched as a short
+    scan line.  Only the model's own equilibrium is sampled on the grid."""
+    from .analysis import deflated_at_zero
+    g1, g2 = (grid_lines(lo, hi, n_grid) for lo, hi in box)
+    vals = []
+    for a in g1:
+        for b in g2:
+            try:
+                vals.append(S.point(float(a), float(b)))
+            except (ModelError, ValueError, ArithmeticError):
+                vals.append(None)
+    counts = None if kind == "fold" else batch_counts(S.cf, vals)
+    signs = []
+    for v in vals:
+        try:
+            signs.append(None if v is None else float(np.sign(deflated_at_zero(S.cf, v))))
+        except (ValueError, ArithmeticError):
+            signs.append(None)
+    system = S.hopf() if kind == "hopf" else S.fold()
+    i1, i2 = system.index(p1), system.index(p2)
+    segs = unexplained_segments(kind, [c.branch.points[:, [i1, i2]] for c in curves], g1, g2,
+                                counts, signs)
+    line = _line_closed if S.eq_block is None else _line_numeric
+    starts = []
+    for axis, value, lo, hi in segs:
+        free, other = (p1, p2) if axis == 0 else (p2, p1)
+        starts += line(S, kind, free, other, value, lo, hi)
+    if progress and segs:
+        progress(f"{len(segs)} grid segment(s) with a change no curve explains: "
+                 f"{len(starts)} start(s)")
+    return starts
+
+
+def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_lines: int = 3,
+                 progress=None, resume=None, model_hash=None, isolas: bool = True,
+                 n_grid: int | None = None):
+    """Every ``kind`` (``"hopf"``/``"fold"``) curve of ``model`` in the box (a CurveSet).
+
+    The result does not depend on the order of ``p1`` and ``p2`` (the same lines
+    are scanned in both parameters).  With ``isolas`` the box is then sampled on an
+    ``n_grid`` x ``n_grid`` grid (default ``4 (n_lines + 1) + 1``: four cells between
+    neighbouring scan lines) for closed curves that no scan line meets
+    (:mod:`ddecont.bifurcation.isolas`; a loop containing no grid point can still be
+    missed).  With ``resume`` (a path), the start points and
+    each finished curve are appended to that JSON-lines file as they are found
+    (:mod:`ddecont.models.resume_log`; ``model_hash``, e.g. the SHA-256 of the model
+    file, joins the request), and a rerun of the same request reuses them and gives
+    the same result.
+    """
+    from .analysis import _Systems, deflated_at_zero
+    if kind not in ("hopf", "fold"):
+        raise ModelError(f"curve kind must be 'hopf' or 'fold', got {kind!r}")
+    (lo1, hi1), (lo2, hi2) = (tuple(float(v) for v in r) for r in (p1_range, p2_range))
+    if not (lo1 < hi1 and lo2 < hi2) or not np.all(np.isfinite([lo1, hi1, lo2, hi2])):
+        raise ModelError(f"ranges must be finite and increasing: {p1} {list(p1_range)}, "
+                         f"{p2} {list(p2_range)}")
+    S = _Systems(model, p1, p2, dict(params or {}))
+    box = ((lo1, hi1), (lo2, hi2))
+    n_grid = 4 * (n_lines + 1) + 1 if n_grid is None else int(n_grid)
+    if isolas and n_grid < 2:
+        raise ModelError(f"n_grid must be at least 2, got {n_grid}")
+    log = _curve_log(resume, model, model_hash, kind, p1, p2, box, S.fixed, n_lines, progress,
+                     isolas, n_grid)
+    starts, done = _resumed(log)
+    if starts is None:
+        starts = _scan_starts(S, kind, p1, p2, box, n_lines, progress)
+        if log is not None:
+            log.append("starts", starts=starts)
     system = S.hopf() if kind == "hopf" else S.fold()
     cf = S.cf
 
@@ -170,10 +235,55 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
         except (ModelError, ValueError, ArithmeticError):
             return None
 
+    on_curve = None if log is None else (lambda c: log.append("curve", curve=c.to_resume()))
+    more = None if not isolas else (
+        lambda curves: _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress))
     res = search_curves(system, kind, starts, ((p1, lo1, hi1), (p2, lo2, hi2)), cf=S.d.cf,
-                        side_values=side_values, g_test=g_test, progress=progress)
+                        side_values=side_values, g_test=g_test, progress=progress,
+                        done=done, on_curve=on_curve, more_starts=more)
     res._systems = S
     return res
+
+
+def _curve_log(resume, model, model_hash, kind, p1, p2, box, fixed, n_lines, progress, isolas,
+               n_grid):
+    """The resume log of a ``model_curves`` request (None without ``resume``)."""
+    if resume is None:
+        return None
+    from .resume_log import check_starts, open_log, request
+
+    def validate(rec):
+        if rec["record"] == "starts":
+            check_starts(rec["starts"])
+        elif rec["record"] == "curve":
+            if BifurcationCurve.from_resume(rec["curve"]).kind != kind:
+                raise ValueError("a curve of another kind")
+        else:
+            raise ValueError(f"unknown record {rec['record']!r}")
+
+    req = request("curve", model, model_hash, kind=kind, free=[p1, p2],
+                  box={p1: list(box[0]), p2: list(box[1])}, fixed=fixed, n_lines=n_lines,
+                  isolas=isolas, n_grid=n_grid)
+    return open_log(resume, req, validate, progress)
+
+
+def _resumed(log):
+    """``(starts or None, finished curves)`` of a resume log: the curves numbered
+    ``0, 1, ...`` without a gap, the first record of each (those after a dropped one are
+    recomputed; the computation is deterministic, so the starts are too)."""
+    if log is None:
+        return None, []
+    from .resume_log import check_starts
+
+    saved = log.of("starts")
+    by_index = {}
+    for r in log.of("curve"):
+        c = BifurcationCurve.from_resume(r["curve"])
+        by_index.setdefault(c.index, c)
+    done = []
+    while len(done) in by_index:
+        done.append(by_index[len(done)])
+    return (check_starts(saved[0]["starts"]) if saved else None), done
 
 
 def envelope(curves, n: int = 25):

@@ -169,7 +169,7 @@ def equilibria_at(model, params=None, *, guesses=()) -> list:
 
 
 def equilibria(model, free: str, p_range, *, guesses=(), params=None, progress=None,
-               criticality: bool = True, **kw):
+               criticality: bool = True, resume=None, model_hash=None, **kw):
     """Branches of equilibria of ``model`` in ``free`` over ``p_range`` (see module doc).
 
     Parameters
@@ -187,6 +187,12 @@ def equilibria(model, free: str, p_range, *, guesses=(), params=None, progress=N
     criticality : bool
         Attach the first Lyapunov coefficient ``l1`` and ``criticality`` to every Hopf
         point (:func:`ddecont.models.criticality.attach_equilibria_criticality`).
+    resume : path, optional
+        JSON-lines resume file: each finished branch is appended as it is done
+        (:mod:`ddecont.models.resume_log`), and a rerun of the same request (model,
+        ``free``, range, fixed values, guesses) reuses them and gives the same result.
+    model_hash : str, optional
+        Joins the request (the CLI passes the SHA-256 of the model file).
 
     Returns
     -------
@@ -203,6 +209,7 @@ def equilibria(model, free: str, p_range, *, guesses=(), params=None, progress=N
     cf = state_characteristic(model)
     block = equilibrium_block(model)
     user = _check_guesses(model, guesses)
+    log = _branch_log(resume, model, model_hash, free, (lo, hi), fixed, user, progress)
     starts = _closed_forms(model, vals) + _guesses(model, vals, user)
     found = find_equilibria(block, model.variables, vals, starts)
     vals_hi = {**vals, free: hi}
@@ -211,9 +218,46 @@ def equilibria(model, free: str, p_range, *, guesses=(), params=None, progress=N
     if progress:
         progress(f"{len(found)} equilibri{'um' if len(found) == 1 else 'a'} at {free} = {lo:g}, "
                  f"{len(found_hi)} at {free} = {hi:g}")
+    done = _resumed_branches(log)
+    on_branch = None if log is None else (lambda b: log.append("branch", branch=b.to_resume()))
     res = continue_equilibria(cf, block, model.variables, free, (lo, hi), found, fixed=fixed,
-                              starts_hi=found_hi, progress=progress)
+                              starts_hi=found_hi, progress=progress, done=done,
+                              on_branch=on_branch)
     if criticality:
         from .criticality import attach_equilibria_criticality
         attach_equilibria_criticality(model, res)
     return res
+
+
+def _branch_log(resume, model, model_hash, free, p_range, fixed, guesses, progress):
+    """The resume log of an ``equilibria`` request (None without ``resume``)."""
+    if resume is None:
+        return None
+    from ..bifurcation.equilibrium_result import EquilibriumBranch
+    from .resume_log import open_log, request
+
+    def validate(rec):
+        if rec["record"] != "branch":
+            raise ValueError(f"unknown record {rec['record']!r}")
+        EquilibriumBranch.from_resume(rec["branch"])
+
+    req = request("model equilibria", model, model_hash, free=free, range=list(p_range),
+                  fixed=fixed, guesses=[dict(g) for g in guesses])
+    return open_log(resume, req, validate, progress)
+
+
+def _resumed_branches(log) -> list:
+    """Finished branches ``b0, b1, ...`` of the log without a gap (the first record of each;
+    those after a dropped one are recomputed)."""
+    if log is None:
+        return []
+    from ..bifurcation.equilibrium_result import EquilibriumBranch
+
+    by_name = {}
+    for r in log.of("branch"):
+        b = EquilibriumBranch.from_resume(r["branch"])
+        by_name.setdefault(b.name, b)
+    done = []
+    while f"b{len(done)}" in by_name:
+        done.append(by_name[f"b{len(done)}"])
+    return done
