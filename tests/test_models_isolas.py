@@ -8,6 +8,8 @@ two unstable roots outside.  The scan lines of the box ``[-2, 2]^2`` (``n_lines 
 ``p, q in {-2, -1, 0, 1, 2}``; a circle of radius 0.3 about ``(0.45, 0.6)`` meets none.
 """
 
+import json
+
 import numpy as np
 import pytest
 
@@ -93,3 +95,22 @@ def test_unexplained_segments_rules():
     assert unexplained_segments("hopf", [], g, g, c2) == []
     with pytest.raises(ValueError):
         unexplained_segments("hopf", [], g, g, np.zeros(4))
+
+
+def test_cli_isola_grid_flag(capsys):
+    from ddecont.cli import main
+
+    argv = ["curve", "fold", "--model", "examples/models/hayes.toml", "--free", "a", "b",
+            "--range", "a", "-1", "2", "--range", "b", "-3", "1", "--json", "--quiet"]
+    assert main(argv + ["--isola-grid", "1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "isola-grid" in err[0]
+    assert main(argv + ["--isola-grid", "0"]) == 0
+    off = json.loads(capsys.readouterr().out)
+    assert main(argv + ["--isola-grid", "9"]) == 0
+    on = json.loads(capsys.readouterr().out)
+    assert off == on                                   # Hayes' fold line is no isola
+    for c in on["curves"]:
+        assert all(abs(r["a"] + r["b"]) < 1e-10 for r in c["points"])  # b = -a
+    assert main(["curve", "ring-hopf", "--a-min", "1", "--a-max", "2",
+                 "--isola-grid", "5"]) == 2

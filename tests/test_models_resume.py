@@ -164,3 +164,18 @@ def test_equilibria_resume(tmp_path, capsys):
         equilibria(m, "mu", (-2.0, 1.0), resume=path)
     with pytest.raises(ValueError, match="another request .*guesses"):
         equilibria(m, "mu", (-2.0, 2.0), resume=path, guesses=[{"x": 1.0}])
+
+
+def test_cli_equilibria_resume(tmp_path, capsys):
+    path = tmp_path / "e.jsonl"
+    argv = ["model", "equilibria", "examples/models/hutchinson.toml", "--free", "tau",
+            "--range", "tau", "0.5", "3", "--json"]
+    assert main(argv + ["--quiet"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(argv + ["--resume", str(path)]) == 0
+    assert json.loads(capsys.readouterr().out) == plain
+    assert main(argv + ["--resume", str(path)]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out) == plain and "resuming from" in out.err
+    hopf = [s for s in plain["special_points"] if s["type"] == "hopf"]
+    assert hopf and all(abs(s["tau"] - np.pi / 2) < 1e-8 for s in hopf)  # r tau = pi/2, r = 1

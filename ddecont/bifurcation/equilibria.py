@@ -208,21 +208,25 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
             on_branch(b)
         if progress:
             progress(f"branch {name}: {len(b.branch)} points, {b.status.value} ({b.message})")
-    statuses = {b.status for b in branches}
-    if not branches:
-        status = Status.FAILED
-        msg = (f"no equilibrium branch could be started in {free} = [{lo:g}, {hi:g}]"
-               + (f" ({'; '.join(skipped[:3])})" if skipped else
-                  ": no equilibrium was found at either end"))
-    elif Status.SINGULAR in statuses or Status.FAILED in statuses:
-        status = Status.SINGULAR if Status.SINGULAR in statuses else Status.FAILED
-        msg = "; ".join(f"{b.name}: {b.message}" for b in branches
-                        if b.status in (Status.SINGULAR, Status.FAILED))
-    else:
-        status, msg = Status.COMPLETED, f"{len(branches)} branch(es) continued over " \
-                                        f"{free} in [{lo:g}, {hi:g}]"
+    status, msg = _overall(branches, skipped, free, lo, hi)
     return EquilibriumResult(free, variables or state, state, (lo, hi), prob.fixed, branches,
                              status, msg)
+
+
+def _overall(branches, skipped, free, lo, hi):
+    """``(status, message)`` of the whole result from its branches' statuses."""
+    statuses = {b.status for b in branches}
+    if not branches:
+        return Status.FAILED, (f"no equilibrium branch could be started in {free} = "
+                               f"[{lo:g}, {hi:g}]" + (f" ({'; '.join(skipped[:3])})" if skipped
+                                                      else ": no equilibrium was found at "
+                                                           "either end"))
+    if Status.SINGULAR in statuses or Status.FAILED in statuses:
+        status = Status.SINGULAR if Status.SINGULAR in statuses else Status.FAILED
+        return status, "; ".join(f"{b.name}: {b.message}" for b in branches
+                                 if b.status in (Status.SINGULAR, Status.FAILED))
+    return Status.COMPLETED, f"{len(branches)} branch(es) continued over {free} in " \
+                             f"[{lo:g}, {hi:g}]"
 
 
 def _continue_one(prob, y0, lo, hi, p, name, sign=1.0):
