@@ -143,3 +143,16 @@ def test_one_spelling_of_kinds_and_the_parameter_in_data():
     # JSON: the kind is spelt once, the parameter is data
     ev = json.loads(b.to_json())["events"]
     assert {e["kind"] for e in ev} == {"turning-point", "bounds"}
+
+
+def test_branch_files_with_the_old_spelling_still_load(branch):
+    """A branch saved before the one spelling ("turning_point[0]") reads as turning-point
+    with parameter "0": the same points by either query."""
+    d = branch.to_dict()
+    for e in d["events"]:
+        e["kind"] = f"turning_point[{e['data'].pop('parameter')}]"
+        e["data"].pop("coordinate")
+    old = Branch.from_dict(json.loads(json.dumps(d)))
+    got = old.special("turning-point", parameter=0)
+    assert [e.point.tolist() for e in got] == [e.point.tolist() for e in branch.events]
+    assert all(str(e.kind) == "turning-point" for e in old.events)

@@ -63,6 +63,23 @@ def test_closed_hopf_loop_between_scan_lines_is_found_on_its_closed_form():
     assert got == want
 
 
+def test_isola_resume_reuses_the_grid_check(tmp_path):
+    m = _model(0.3)
+    path = tmp_path / "iso.jsonl"
+    first, again = [], []
+    d1 = model_curves(m, "hopf", "p", "q", (-2, 2), (-2, 2), resume=path,
+                      progress=first.append).to_dict()
+    d2 = model_curves(m, "hopf", "p", "q", (-2, 2), (-2, 2), resume=path,
+                      progress=again.append).to_dict()
+    assert d1 == d2 and len(d1["curves"]) == 4
+    assert any("grid segment" in x for x in first)
+    assert not any("grid segment" in x or "hopf curve" in x for x in again)
+    loop = [c for c in d2["curves"] if c["status"] == "closed_loop"]
+    assert len(loop) == 1
+    np.testing.assert_allclose([np.hypot(x["p"] - C1, x["q"] - C2) for x in loop[0]["points"]],
+                               0.3, atol=1e-9)
+
+
 def test_a_loop_inside_one_grid_cell_is_missed_until_the_grid_is_refined():
     """The stated resolution limit: radius 0.07 about (0.45, 0.6) holds no point of the
     default 17 x 17 grid (spacing 0.25; nearest (0.5, 0.5), 0.11 away), but the point
@@ -73,6 +90,26 @@ def test_a_loop_inside_one_grid_cell_is_missed_until_the_grid_is_refined():
     assert not _loops(model_curves(m, "hopf", "p", "q", *box), r)
     (loop,) = _loops(model_curves(m, "hopf", "p", "q", *box, n_grid=33), r)
     assert loop.status.value == "closed_loop"
+
+
+def test_closed_fold_loop_between_scan_lines_is_found_on_its_closed_form():
+    """``x' = -(K + 1) x + x(t - 1)``, ``K = (p - 0.45)^2 + (q - 0.6)^2 - 0.09``:
+    ``f(0) = K``, so a real root crosses 0 on the circle of radius 0.3 (one unstable real
+    root inside, where ``f(0) < 0 < f(+inf)``; none outside)."""
+    m = DDEModel.from_string(f"""
+variables = ["x"]
+parameters = {{ p = 0.5, q = 0.5, tau = 1.0 }}
+equations = ["-((p - {C1})**2 + (q - {C2})**2 - 0.09 + 1)*x(t) + x(t - tau)"]
+equilibrium = {{ x = 0 }}
+""")
+    assert not model_curves(m, "fold", "p", "q", (-2, 2), (-2, 2), isolas=False).curves
+    res = model_curves(m, "fold", "p", "q", (-2, 2), (-2, 2))
+    (loop,) = res.curves
+    assert loop.status.value == "closed_loop"
+    pts = np.array([(x["p"], x["q"]) for x in loop.records])
+    np.testing.assert_allclose(np.hypot(pts[:, 0] - C1, pts[:, 1] - C2), 0.3, atol=1e-9)
+    inside = {(x["unstable_left"], x["unstable_right"]) for x in loop.records}
+    assert inside in ({(1, 0)}, {(0, 1)})
 
 
 def test_unexplained_segments_rules():

@@ -55,7 +55,8 @@ def test_curves_resume_reuses_every_finished_curve(tmp_path, fresh_hopf):
     lines = [json.loads(x) for x in path.read_text().splitlines()]
     assert lines[0]["format"] == "ddecont.resume/1"
     assert lines[0]["request"]["kind"] == "hopf" and lines[0]["request"]["free"] == ["a", "b"]
-    assert [x["record"] for x in lines[1:]] == ["starts"] + ["curve"] * len(d1["curves"])
+    assert [x["record"] for x in lines[1:]] == (["starts"] + ["curve"] * len(d1["curves"])
+                                                 + ["isola_starts"])
     again = []
     d2 = _hayes("hopf", path, again).to_dict()
     assert d2 == fresh_hopf

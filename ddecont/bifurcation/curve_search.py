@@ -116,7 +116,6 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
     (p1, lo1, hi1), (p2, lo2, hi2) = box
     boxr = ((lo1, hi1), (lo2, hi2))
     scale = _scale(boxr)
-    i1, i2 = system.index(p1), system.index(p2)
     h = 0.02 * float(np.min(scale))
     p = params or ContinuationParameters(h_initial=0.2 * h, h_min=1e-9 * h, h_max=h,
                                          max_steps=4000, closed_loop_tol=0.5)

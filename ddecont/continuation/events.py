@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 
 from .corrector import bordered_newton
 from .linalg import SingularJacobian, tangent_vector
-from .special import SpecialKind, as_kind
+from .special import SpecialKind, parse_kind
 
 __all__ = ["Event", "LocatedEvent", "turning_point_event", "locate_on_step"]
 
@@ -55,12 +55,14 @@ class Event:
                  data: dict | None = None):
         if not callable(function):
             raise ValueError(f"event {kind!r}: function must be callable")
-        self.kind = as_kind(kind)
+        self.kind, par = parse_kind(kind)   # an old "turning_point[a]": kind and parameter
         self.function = function
         self.uses_tangent = bool(uses_tangent)
         self.terminal = bool(terminal)
         self.classify = classify
         self.data = dict(data or {})
+        if par is not None:
+            self.data.setdefault("parameter", par)
 
     def __call__(self, x, t) -> float:
         v = self.function(x, t) if self.uses_tangent else self.function(x)

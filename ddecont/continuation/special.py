@@ -156,7 +156,10 @@ class SpecialPoint:
                  data=None, *, params=None, state=None, omegas=(), unstable_before=None,
                  unstable_after=None, residual=float("nan"), status=Status.LOCATED,
                  decimals=None):
-        self.kind = as_kind(kind)
+        self.kind, par = parse_kind(kind)   # an old "turning_point[a]": kind and parameter
+        data = dict(data or {})
+        if par is not None:
+            data.setdefault("parameter", par)
         self.params = {k: float(v) for k, v in dict(params or {}).items()}
         self.state = {k: float(v) for k, v in dict(state or {}).items()}
         self.omegas = [float(w) for w in omegas]
@@ -170,7 +173,7 @@ class SpecialPoint:
         self.value = float(value)
         self.tangent = None if tangent is None else np.asarray(tangent, dtype=float)
         self.arclength = float(arclength)
-        self.data = dict(data or {})
+        self.data = data
 
     def __repr__(self):
         pt = ", ".join(f"{v:.6g}" for v in self.point)

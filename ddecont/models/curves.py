@@ -194,8 +194,8 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     missed).  With ``resume`` (a path), the start points and
     each finished curve are appended to that JSON-lines file as they are found
     (:mod:`ddecont.models.resume_log`; ``model_hash``, e.g. the SHA-256 of the model
-    file, joins the request), and a rerun of the same request reuses them and gives
-    the same result.
+    file, joins the request), and a rerun of the same request reuses them (and the
+    grid check's starts) and gives the same result.
     """
     from .analysis import _Systems, deflated_at_zero
     if kind not in ("hopf", "fold"):
@@ -211,11 +211,9 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
         raise ModelError(f"n_grid must be at least 2, got {n_grid}")
     log = _curve_log(resume, model, model_hash, kind, p1, p2, box, S.fixed, n_lines, progress,
                      isolas, n_grid)
-    starts, done = _resumed(log)
-    if starts is None:
-        starts = _scan_starts(S, kind, p1, p2, box, n_lines, progress)
-        if log is not None:
-            log.append("starts", starts=starts)
+    done = _resumed(log)
+    starts = _logged(log, "starts", lambda: _scan_starts(S, kind, p1, p2, box, n_lines,
+                                                         progress))
     system = S.hopf() if kind == "hopf" else S.fold()
     cf = S.cf
 
@@ -237,7 +235,8 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
 
     on_curve = None if log is None else (lambda c: log.append("curve", curve=c.to_resume()))
     more = None if not isolas else (
-        lambda curves: _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress))
+        lambda curves: _logged(log, "isola_starts", lambda: _isola_starts(
+            S, kind, p1, p2, box, n_grid, curves, progress)))
     res = search_curves(system, kind, starts, ((p1, lo1, hi1), (p2, lo2, hi2)), cf=S.d.cf,
                         side_values=side_values, g_test=g_test, progress=progress,
                         done=done, on_curve=on_curve, more_starts=more)
@@ -253,7 +252,7 @@ def _curve_log(resume, model, model_hash, kind, p1, p2, box, fixed, n_lines, pro
     from .resume_log import check_starts, open_log, request
 
     def validate(rec):
-        if rec["record"] == "starts":
+        if rec["record"] in ("starts", "isola_starts"):
             check_starts(rec["starts"])
         elif rec["record"] == "curve":
             if BifurcationCurve.from_resume(rec["curve"]).kind != kind:
@@ -267,15 +266,26 @@ def _curve_log(resume, model, model_hash, kind, p1, p2, box, fixed, n_lines, pro
     return open_log(resume, req, validate, progress)
 
 
-def _resumed(log):
-    """``(starts or None, finished curves)`` of a resume log: the curves numbered
-    ``0, 1, ...`` without a gap, the first record of each (those after a dropped one are
-    recomputed; the computation is deterministic, so the starts are too)."""
-    if log is None:
-        return None, []
+def _logged(log, record, compute) -> list:
+    """The start points of ``record`` (``"starts"``: the scan lines', ``"isola_starts"``:
+    the grid check's) from the resume log, else ``compute()``, appended to the log.  The
+    computation is deterministic, so reusing its result gives the run's own sequence."""
     from .resume_log import check_starts
 
-    saved = log.of("starts")
+    saved = [] if log is None else log.of(record)
+    if saved:
+        return check_starts(saved[0]["starts"])
+    starts = compute()
+    if log is not None:
+        log.append(record, starts=starts)
+    return starts
+
+
+def _resumed(log) -> list:
+    """The finished curves of a resume log: those numbered ``0, 1, ...`` without a gap,
+    the first record of each (the curves after a dropped one are recomputed)."""
+    if log is None:
+        return []
     by_index = {}
     for r in log.of("curve"):
         c = BifurcationCurve.from_resume(r["curve"])
@@ -283,7 +293,7 @@ def _resumed(log):
     done = []
     while len(done) in by_index:
         done.append(by_index[len(done)])
-    return (check_starts(saved[0]["starts"]) if saved else None), done
+    return done
 
 
 def envelope(curves, n: int = 25):

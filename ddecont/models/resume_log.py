@@ -10,8 +10,9 @@ hash of the file's bytes), the free parameters and their box or range, the fixed
 values and the options.  Records:
 
 * ``curve hopf|fold``: ``{"record": "starts", "starts": [...]}`` (the start points
-  found on the scan lines), then ``{"record": "curve", "curve": {...}}`` per
-  finished curve (:meth:`BifurcationCurve.to_resume`);
+  found on the scan lines), ``{"record": "curve", "curve": {...}}`` per finished
+  curve (:meth:`BifurcationCurve.to_resume`), and ``{"record": "isola_starts", ...}``
+  (the starts of the grid check for isolas, once the scan lines' curves are done);
 * ``model equilibria``: ``{"record": "branch", "branch": {...}}`` per finished
   branch (:meth:`EquilibriumBranch.to_resume`).
 """
