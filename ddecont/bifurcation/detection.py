@@ -7,14 +7,15 @@ Each returns a :class:`~ddecont.continuation.Event` for a
 * :func:`turning_point` -- ``g = t[p]``, the tangent component along the
   unknown ``p``: a turning point of the curve with respect to ``p`` (kind
   ``turning-point``, ``data["parameter"]`` = ``p``).
-* :func:`bogdanov_takens` -- (kind ``bogdanov-takens``) on a Hopf curve, ``g = omega``: the Hopf pair
-  ``+-i omega`` merges at 0 (``omega -> 0``).  Meaningful with the
-  regularised Hopf system of a real ``f`` (otherwise ``omega = 0`` is a
-  branch point of the system).
-* :func:`zero_hopf` -- (kind ``zero-hopf``) on a Hopf curve, ``g = Re f(0; p)``, the fold test
-  function: a real root crosses 0 while ``+-i omega`` sit on the axis.  At a
-  zero of both ``g`` and ``omega`` the point is Bogdanov-Takens instead; the
-  record's ``data["omega"]`` tells the two apart.
+* :func:`bogdanov_takens` -- (kind ``bogdanov-takens``) on a Hopf curve,
+  ``g = omega``: the Hopf pair ``+-i omega`` merges at 0 (``omega -> 0``).
+  Meaningful with the regularised Hopf system of a real ``f`` (otherwise
+  ``omega = 0`` is a branch point of the system).
+* :func:`zero_hopf` -- (kind ``zero-hopf``) on a Hopf curve,
+  ``g = Re f(0; p)``, the fold test function: a real root crosses 0 while
+  ``+-i omega`` sit on the axis.  At a zero of both ``g`` and ``omega`` the
+  point is Bogdanov-Takens instead; the record's ``data["omega"]`` tells the
+  two apart.
 * :func:`type_change` -- any user test function ``g(values)`` of the named
   variables (e.g. ``Re`` of a second root, a root-count difference smoothed
   by the caller).

@@ -17,7 +17,8 @@ from enum import Enum
 
 import numpy as np
 
-__all__ = ["SpecialPoint", "SpecialKind", "Status", "STATUSES", "parse_kind", "as_kind", "float_list"]
+__all__ = ["SpecialPoint", "SpecialKind", "Status", "STATUSES", "parse_kind", "as_kind",
+           "float_list"]
 
 
 class Status(str, Enum):
@@ -70,8 +71,9 @@ class SpecialKind(str, Enum):
 STATUSES = ("running", "completed", "bounds", "max_steps", "closed_loop", "failed", "singular")
 
 #: Older spellings of kinds, still accepted in queries.
-_LEGACY = {"turning_point": SpecialKind.TURNING_POINT, "bogdanov_takens": SpecialKind.BOGDANOV_TAKENS,
-           "zero_hopf": SpecialKind.ZERO_HOPF, "double_hopf": SpecialKind.DOUBLE_HOPF,
+_LEGACY = {"turning_point": SpecialKind.TURNING_POINT,
+           "bogdanov_takens": SpecialKind.BOGDANOV_TAKENS, "zero_hopf": SpecialKind.ZERO_HOPF,
+           "double_hopf": SpecialKind.DOUBLE_HOPF,
            "generalized_hopf": SpecialKind.GENERALIZED_HOPF,
            "type_change": SpecialKind.TYPE_CHANGE}
 

@@ -56,7 +56,8 @@ def open_log(path, req, validate, progress=None):
 
 
 def check_starts(starts) -> list:
-    """``starts`` read back: a list of ``{name: finite float}`` (raises ``TypeError``/``ValueError``)."""
+    """``starts`` read back: a list of ``{name: finite float}`` (raises ``TypeError`` or
+    ``ValueError``)."""
     if not isinstance(starts, list):
         raise TypeError("starts is not a list")
     out = []
