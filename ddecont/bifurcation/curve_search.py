@@ -40,8 +40,7 @@ from ..roots import count_unstable
 from ..roots.unstable import count_unstable_grid
 from .curve_result import BifurcationCurve, CurveSet
 from .detection import turning_point
-from .double_hopf import intersect_polylines
-from .systems import double_hopf_system
+from .double_hopf import locate_double_hopf
 
 __all__ = ["BifurcationCurve", "CurveSet", "search_curves", "curve_set", "batch_counts",
            "SIDE_EPS"]
@@ -305,36 +304,24 @@ def _curve_points(system, c, kind, p1, p2, scale):
 
 
 def _double_hopf(system, curves, p1, p2, box):
-    """Crossings of Hopf curves at different frequencies, refined by Newton."""
-    i1, i2, j = system.index(p1), system.index(p2), system.index("omega")
-    D = double_hopf_system(system)
+    """Crossings of Hopf curves at different frequencies, refined by Newton
+    (:func:`ddecont.bifurcation.double_hopf.locate_double_hopf`, inside ``box``)."""
     out = []
     for a in range(len(curves)):
         for b in range(a, len(curves)):
-            A, B = curves[a].branch.points, curves[b].branch.points
-            hits = intersect_polylines(A[:, [i1, i2]], None if a == b else B[:, [i1, i2]])
-            for i, k, u, w, pt in hits:
-                wa = (1 - u) * A[i, j] + u * A[i + 1, j]
-                wb = (1 - w) * B[k, j] + w * B[k + 1, j]
-                if abs(abs(wa) - abs(wb)) < 1e-6 * (1 + abs(wa)):
-                    continue  # the same pair: a curve retraced, not two Hopf pairs
-                xa = (1 - u) * A[i] + u * A[i + 1]
-                guess = dict(system.values(xa))
-                guess.update({"omega1": abs(wa), "omega2": abs(wb)})
-                try:
-                    x = D.solve(guess)
-                except (ContinuationError, ValueError, ArithmeticError):
-                    continue
-                v = D.values(x)
-                if not (box[0][0] <= v[p1] <= box[0][1] and box[1][0] <= v[p2] <= box[1][1]):
-                    continue
-                state = {n: v[n] for n in D.unknowns if n not in (p1, p2, "omega1", "omega2")}
-                out.append(SpecialPoint(SpecialKind.DOUBLE_HOPF, -1, x, 0.0,
-                                        data={"curves": [a, b], "omega1": abs(v["omega1"]),
-                                              "omega2": abs(v["omega2"])},
+            same = a == b
+            for d in locate_double_hopf(system, curves[a].branch, p1, p2,
+                                        None if same else system,
+                                        None if same else curves[b].branch, box=box,
+                                        same_pair_rtol=1e-6,
+                                        errors=(ContinuationError, ValueError, ArithmeticError)):
+                v = d.values
+                w1, w2 = abs(v["omega1"]), abs(v["omega2"])
+                state = {n: v[n] for n in v if n not in (p1, p2, "omega1", "omega2")}
+                out.append(SpecialPoint(SpecialKind.DOUBLE_HOPF, -1, d.x, 0.0,
+                                        data={"curves": [a, b], "omega1": w1, "omega2": w2},
                                         params={p1: v[p1], p2: v[p2]}, state=state,
-                                        omegas=sorted([abs(v["omega1"]), abs(v["omega2"])]),
-                                        residual=float(np.max(np.abs(D.residual(x))))))
+                                        omegas=sorted([w1, w2]), residual=d.residual))
     return out
 
 
