@@ -46,7 +46,7 @@ def main():
     from ddecont.errors import RootCountError
     from ddecont.roots.contours import RightRectangle
     from ddecont.roots.counting import count_zeros
-    from ddecont.roots.unstable import _Deflated, count_unstable, count_unstable_grid
+    from ddecont.roots.unstable import DeflatedFunction, count_unstable, count_unstable_grid
 
     cf, label = ring_function()
     fixed = dict(m=1.0, alpha=1.0, beta=1.0)
@@ -79,7 +79,7 @@ def main():
     for i in idx:
         p = dict(a=A.flat[i], tau=T.flat[i], **fixed)
         R = 1.05 * cf.modulus_bound(**p)
-        ev = _Deflated(cf, p, [(np.asarray(ln), k) for ln, k in cf.neutral(**p)])
+        ev = DeflatedFunction(cf, p, [(np.asarray(ln), k) for ln, k in cf.neutral(**p)])
         f, df = ev.scalar_pair()
         t0 = time.perf_counter()
         try:

@@ -6,7 +6,6 @@ import pytest
 from ddecont.bifurcation import (DefiningSystem, EquationBlock, hopf_block, hopf_system,
                                  locus_system)
 from ddecont.characteristic import CharacteristicFunction
-from ddecont.continuation import ContinuationParameters
 
 
 def test_complex_coefficients_distinguish_omega_signs():

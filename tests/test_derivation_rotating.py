@@ -13,7 +13,6 @@ from ddecont.models.swarm import conditions as c
 from ddecont.models.swarm import derivation as d
 from ddecont.models.swarm.derivation import (A, B, N, Omega, R, a, alpha, beta, i, j, lam, m, t, tau)
 from ddecont.models.swarm.states import rotating_state
-from ddecont.symbolic.network import NetworkEquation
 
 S, C = sp.sin(Omega * tau), sp.cos(Omega * tau)
 

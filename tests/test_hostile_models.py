@@ -29,7 +29,7 @@ def payloads(marker):
     m = str(marker)
     return {
         "import-system": f"__import__('os').system('touch {m}')",
-        "import": f"__import__('os')",
+        "import": "__import__('os')",
         "exec": f"exec(\"open('{m}', 'w')\")",
         "eval": f"eval(\"open('{m}', 'w')\")",
         "open": f"open('{m}', 'w')",

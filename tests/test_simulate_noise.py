@@ -9,7 +9,6 @@ exp(-gamma dt), gamma = 2 alpha/m: a weak bias of relative size ~gamma dt.  The 
 Var[theta(T) - theta(0)] = 2 D T/(m s0)^2.
 """
 
-import math
 
 import numpy as np
 

@@ -7,7 +7,6 @@ must drop out.  These are laws of the equations, checked here on the computed cu
 """
 
 import json
-import math
 
 import numpy as np
 import pytest

@@ -18,13 +18,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["TAYLOR_RADIUS"]
+__all__ = ["TAYLOR_RADIUS", "DeflatedFunction"]
 
 #: Relative radius (times ``1 + |lam_n|``) inside which ``g`` uses its Taylor form.
 TAYLOR_RADIUS = 1e-4
 
 
-class _Deflated:
+class DeflatedFunction:
     """Vectorised deflated function (1) and its logarithmic derivative.
 
     Parameters are arrays of shape ``(nb,)`` (or scalars); ``evaluate(z, b)``

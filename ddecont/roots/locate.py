@@ -307,7 +307,7 @@ def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
         The (up to) ``n`` rightmost distinct roots; ``status="incomplete"`` if
         fewer than ``n`` were found with ``Re lam >= -sigma_max``.
     """
-    from .unstable import _Deflated
+    from .unstable import DeflatedFunction
 
     if int(n) != n or n < 1:
         raise ValueError(f"n must be a positive integer, got {n!r}")
@@ -318,7 +318,7 @@ def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
 
     vals = dict(zip(cf.parameters, cf.param_values(merge_params(params, kw))))
     neutral = cf.neutral(vals) if deflate else []
-    ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
+    ev = DeflatedFunction(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
     f, df = ev.scalar_pair()
 
     sh = shifted_function(cf)

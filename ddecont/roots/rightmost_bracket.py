@@ -29,7 +29,7 @@ from ..errors import RootCountError
 from .contours import Rectangle
 from .counting import count_zeros
 from .newton import newton
-from .unstable import _Deflated, count_unstable
+from .unstable import DeflatedFunction, count_unstable
 
 __all__ = ["rightmost_root", "shifted_function", "SHIFT_PARAMETER"]
 
@@ -114,7 +114,7 @@ def rightmost_root(cf, *, count=None, tol: float = 1e-9, params: Mapping | None 
         else:
             hi = x
     R = c_lo.radius
-    ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in cf.neutral(vals)])
+    ev = DeflatedFunction(cf, vals, [(np.asarray(ln), k) for ln, k in cf.neutral(vals)])
     f, df = ev.scalar_pair()
 
     roots = _isolate(f, df, Rectangle(lo, hi, -R, R), c_lo.count)

@@ -36,7 +36,7 @@ from ..characteristic import merge_params
 from ..errors import RootCountError
 from .contours import Circle, RightHalfDisc
 from .counting import MIN_DISTANCE, N_INITIAL, count_zeros, winding_numbers
-from .deflated import TAYLOR_RADIUS, _Deflated
+from .deflated import TAYLOR_RADIUS, DeflatedFunction
 from .newton import newton_ratio
 
 __all__ = ["UnstableCount", "UnstableGrid", "count_unstable", "count_unstable_grid",
@@ -171,11 +171,15 @@ def count_unstable(cf, *, params: Mapping | None = None, safety: float = SAFETY,
     rho = cf.modulus_bound(vals)
     radius = safety * rho + 1e-12
     neutral = cf.neutral(vals)
-    ev = _Deflated(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
-    return _count_one(ev, rho, radius, neutral, vals, axis_tol, n_initial, min_distance)
+    ev = DeflatedFunction(cf, vals, [(np.asarray(ln), k) for ln, k in neutral])
+    return count_in_half_disc(ev, rho, radius, neutral, vals, axis_tol, n_initial, min_distance)
 
 
-def _count_one(ev, rho, radius, neutral, vals, axis_tol, n_initial, min_distance, evaluations=0):
+def count_in_half_disc(ev, rho, radius, neutral, vals, axis_tol, n_initial, min_distance,
+                       evaluations=0):
+    """Certified count of the zeros of the deflated function ``ev`` in the right half-disc
+    of ``radius``, stepping around roots on the imaginary axis (at most ``_MAX_INDENT``
+    indentations); raises :class:`RootCountError` when it cannot certify."""
     indentations: list[tuple[float, float]] = []
     on_axis: list[tuple[complex, int]] = []
     for _ in range(_MAX_INDENT + 1):

@@ -19,8 +19,8 @@ from ..characteristic import merge_params
 from ..errors import RootCountError
 from .contours import RightHalfDisc
 from .counting import MIN_DISTANCE, N_INITIAL, winding_numbers
-from .deflated import _Deflated
-from .unstable import AXIS_TOL, SAFETY, _count_one
+from .deflated import DeflatedFunction
+from .unstable import AXIS_TOL, SAFETY, count_in_half_disc
 
 __all__ = ["UnstableGrid", "count_unstable_grid"]
 
@@ -139,9 +139,9 @@ def count_unstable_grid(cf, grid_params: dict, *, safety: float = SAFETY,
     for i in np.flatnonzero(count < 0):
         p = {**fixed, **{k: float(v[i]) for k, v in flat.items()}}
         nr = neutral_vals[i]
-        ev = _Deflated(cf, p, [(np.asarray(ln), k) for ln, k in nr])
+        ev = DeflatedFunction(cf, p, [(np.asarray(ln), k) for ln, k in nr])
         try:
-            res = _count_one(ev, rho[i], radius[i], nr, p, axis_tol, n_initial, min_distance)
+            res = count_in_half_disc(ev, rho[i], radius[i], nr, p, axis_tol, n_initial, min_distance)
         except RootCountError as err:
             if on_failure == "raise":
                 raise
@@ -195,7 +195,7 @@ def _batch_counts(cf, flat, fixed, neutral_vals, radius, chunk, n_initial, min_d
     for s in range(0, npts, chunk):
         sl = slice(s, min(s + chunk, npts))
         params = {**fixed, **{k: v[sl] for k, v in flat.items()}}
-        ev = _Deflated(cf, params, [(ln[sl], k) for ln, k in neutral_arr])
+        ev = DeflatedFunction(cf, params, [(ln[sl], k) for ln, k in neutral_arr])
         wb = winding_numbers(ev, contour, sl.stop - sl.start, scale=radius[sl],
                              n_initial=n_initial, min_distance=min_distance)
         evaluations += int(wb.evaluations.sum())

@@ -35,7 +35,7 @@ from ...bifurcation.envelope import deciding_view, refined_crossings, view_switc
 from ...bifurcation.start import box_lines, continue_from_starts
 from ...continuation import ContinuationParameters, Event
 from ...errors import ContinuationError
-from .characteristic import ring_first_harmonic, symbolic_family
+from .characteristic import ring_first_harmonic
 
 __all__ = ["ring_pq", "ring_hopf_points_at", "ring_hopf_branches", "ring_envelope"]
 
