@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import time
+from typing import NamedTuple
 
 import numpy as np
 
@@ -122,6 +123,42 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
         The rotating state does not exist at these parameters.
     """
     t_wall = time.perf_counter()
+    p, N, D, seed = _check_model(a, tau, m, alpha, beta, t_end, N, noise, seed)
+    g = _grid(p, N, dt, K, record_every, snapshots, bool(mean_field))
+    ss_init, ss_track, ss_noise = np.random.SeedSequence(seed).spawn(3)
+    ic = initial_condition(state, a=p["a"], tau=p["tau"], N=N, m=p["m"], alpha=p["alpha"],
+                           beta=p["beta"], rng=np.random.default_rng(ss_init), branch=branch,
+                           perturbation=perturbation)
+    if ic.N != N:
+        raise ValueError(f"initial condition has {ic.N} agents, N = {N}")
+    track = int(np.random.default_rng(ss_track).integers(N))
+    sigma = math.sqrt(2.0 * D * g.dt) / p["m"]
+    run = _Integration(ic, p, g, bool(mean_field), sigma, np.random.default_rng(ss_noise), track)
+    run.advance(progress)
+
+    obs = observables_from_table(run.table[:run.row])
+    params = {"state": ic.kind, "a": p["a"], "tau": p["tau"], "N": N, "t_end": g.steps * g.dt,
+              "dt": g.dt, "K": g.K, "steps": g.steps, "seed": seed, "noise": D,
+              "mean_field": bool(mean_field), "form": "mean-field" if mean_field else "exact",
+              "m": p["m"], "alpha": p["alpha"], "beta": p["beta"],
+              "record_every": g.record_every, "perturbation": perturbation,
+              "tracked_agent": track}
+    growth, peak = _measure(ic, obs, p, fit_window)
+    final = "other" if not run.ok else classify(obs)
+    asps = N * run.step / run.kernel_time if run.kernel_time > 0 else math.nan
+    return SimulationResult(
+        parameters=params, observables=obs,
+        snapshots={"t": np.array(run.snaps_t),
+                   "state": np.array(run.snaps_s).reshape(-1, 4, N)},
+        growth=growth, peak_frequency=peak, final_state=final,
+        order_parameters=order_parameters(obs), final_configuration=run.st,
+        agent_steps_per_second=asps, wall_time=time.perf_counter() - t_wall,
+        diverged=not run.ok, initial_info=ic.info,
+        history_bytes=run.hist.nbytes + run.cm_hist.nbytes)
+
+
+def _check_model(a, tau, m, alpha, beta, t_end, N, noise, seed):
+    """Checked ``(params, N, D, seed)``; the message of a bad one names it."""
     p = check_params(a=a, tau=tau, m=m, alpha=alpha, beta=beta, t_end=t_end)
     N = _check_n(N)
     D = check_finite("noise", noise)
@@ -129,6 +166,21 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
         raise ValueError(f"parameter 'noise' must be >= 0, got {D!r}")
     if seed is not None:
         seed = check_int("seed", seed, 0)
+    return p, N, D, seed
+
+
+class _Grid(NamedTuple):
+    """The time grid of a run: ``dt = tau/K``, ``steps`` steps, records every ``record_every``
+    steps, snapshots at the steps ``snap_steps``."""
+    K: int
+    dt: float
+    steps: int
+    record_every: int
+    snap_steps: np.ndarray
+
+
+def _grid(p, N, dt, K, record_every, snapshots, mean_field) -> _Grid:
+    """The run's :class:`_Grid`, within the simulator's bounds (:mod:`.limits`)."""
     K, dt = choose_steps(p["tau"], dt, K, a=p["a"], m=p["m"], alpha=p["alpha"])
     _limits.check_steps(p["t_end"] / dt, t_end=p["t_end"], dt=dt)  # before rounding: may be inf
     steps = max(1, int(math.ceil(p["t_end"] / dt - 1e-9)))
@@ -139,88 +191,70 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
               and not isinstance(snapshots, str) else
               2 if snapshots is None else len(np.atleast_1d(np.asarray(snapshots, dtype=object))))
     _limits.check_run(N=N, K=K, steps=steps, record_every=record_every, n_snapshots=n_snap,
-                      mean_field=bool(mean_field), tau=p["tau"], dt=dt, t_end=p["t_end"],
+                      mean_field=mean_field, tau=p["tau"], dt=dt, t_end=p["t_end"],
                       ncol=_k.NCOL)
-    snap_steps = _snapshot_steps(snapshots, steps, dt)
+    return _Grid(K, dt, steps, record_every, _snapshot_steps(snapshots, steps, dt))
 
-    ss_init, ss_track, ss_noise = np.random.SeedSequence(seed).spawn(3)
-    ic = initial_condition(state, a=p["a"], tau=p["tau"], N=N, m=p["m"], alpha=p["alpha"],
-                           beta=p["beta"], rng=np.random.default_rng(ss_init), branch=branch,
-                           perturbation=perturbation)
-    if ic.N != N:
-        raise ValueError(f"initial condition has {ic.N} agents, N = {N}")
-    track = int(np.random.default_rng(ss_track).integers(N))
-    rng = np.random.default_rng(ss_noise)
-    sigma = math.sqrt(2.0 * D * dt) / p["m"]
 
-    # History on the grid t_{-K} .. t_0, slot s <-> step s - K; slot K holds the left limit at 0.
-    H = np.ascontiguousarray(ic.history(dt * np.arange(-K, 1)))
-    cm_hist = np.ascontiguousarray(H.mean(axis=2))
-    hist = H if not mean_field else np.zeros((1, 4, 1))
-    head = K
-    st = ic.state.copy()
+class _Integration:
+    """The state, history ring buffers and observable table of one run, advanced by the kernel.
 
-    nrec = steps // record_every + 1
-    table = np.full((nrec, _k.NCOL), np.nan)
-    _k.observe(st, 0.0, track, table[0])
-    row = 1
+    History on the grid ``t_{-K} .. t_0``: slot ``s`` holds step ``s - K``; slot ``K`` holds the
+    left limit at 0 (the unperturbed motion) until step ``K``, when the perturbed initial state
+    replaces it (:meth:`advance`).
+    """
 
-    def run(n, step0, head, row):
-        if mean_field:
-            return _k.advance_mean_field(st, cm_hist, head, step0, n, dt, p["a"], p["alpha"],
-                                         p["beta"], p["m"], sigma, rng, record_every, table,
-                                         row, track)
-        return _k.advance_exact(st, hist, cm_hist, head, step0, n, dt, p["a"], p["alpha"],
-                                p["beta"], p["m"], sigma, rng, record_every, table, row, track)
+    def __init__(self, ic, p, g, mean_field, sigma, rng, track):
+        self.ic, self.p, self.g, self.mean_field = ic, p, g, mean_field
+        self.sigma, self.rng, self.track = sigma, rng, track
+        H = np.ascontiguousarray(ic.history(g.dt * np.arange(-g.K, 1)))
+        self.cm_hist = np.ascontiguousarray(H.mean(axis=2))
+        self.hist = H if not mean_field else np.zeros((1, 4, 1))
+        self.head = g.K
+        self.st = ic.state.copy()
+        self.table = np.full((g.steps // g.record_every + 1, _k.NCOL), np.nan)
+        _k.observe(self.st, 0.0, track, self.table[0])
+        self.row, self.step, self.kernel_time, self.ok = 1, 0, 0.0, True
+        self.snaps_t, self.snaps_s = [], []
 
-    run(0, 0, head, row)  # compile / load from cache outside the timed region
+    def _kernel(self, n):
+        p, g = self.p, self.g
+        args = (self.head, self.step, n, g.dt, p["a"], p["alpha"], p["beta"], p["m"], self.sigma,
+                self.rng, g.record_every, self.table, self.row, self.track)
+        if self.mean_field:
+            return _k.advance_mean_field(self.st, self.cm_hist, *args)
+        return _k.advance_exact(self.st, self.hist, self.cm_hist, *args)
 
-    stops = sorted(set(snap_steps.tolist()) | {steps} | ({K} if K < steps else set()))
-    snaps_t, snaps_s = [], []
-    if 0 in snap_steps:
-        snaps_t.append(0.0)
-        snaps_s.append(st.copy())
-    chunk = max(1, CHUNK_AGENT_STEPS // N)
-    step, kernel_time, ok = 0, 0.0, True
-    for stop in stops:
-        while step < stop and ok:
-            n = min(stop - step, chunk)
-            t0 = time.perf_counter()
-            head, done, row, ok = run(n, step, head, row)
-            kernel_time += time.perf_counter() - t0
-            step += done
-            if progress is not None:
-                progress(step, steps)
-        if not ok:
-            break
-        if step == K:
-            # From step K on the delayed stage-1 value is the right limit at t = 0: the
-            # perturbed initial state replaces the history's left limit in its slot.
-            s0 = (head + 1) % (K + 1)
-            cm_hist[s0] = ic.state.mean(axis=1)
-            if not mean_field:
-                hist[s0] = ic.state
-        if step in snap_steps and step > 0:
-            snaps_t.append(step * dt)
-            snaps_s.append(st.copy())
-
-    obs = observables_from_table(table[:row])
-    params = {"state": ic.kind, "a": p["a"], "tau": p["tau"], "N": N, "t_end": steps * dt,
-              "dt": dt, "K": K, "steps": steps, "seed": seed, "noise": D,
-              "mean_field": bool(mean_field), "form": "mean-field" if mean_field else "exact",
-              "m": p["m"], "alpha": p["alpha"], "beta": p["beta"],
-              "record_every": record_every, "perturbation": perturbation,
-              "tracked_agent": track}
-    growth, peak = _measure(ic, obs, p, fit_window)
-    final = "other" if not ok else classify(obs)
-    asps = N * step / kernel_time if kernel_time > 0 else math.nan
-    return SimulationResult(
-        parameters=params, observables=obs,
-        snapshots={"t": np.array(snaps_t), "state": np.array(snaps_s).reshape(-1, 4, N)},
-        growth=growth, peak_frequency=peak, final_state=final,
-        order_parameters=order_parameters(obs), final_configuration=st,
-        agent_steps_per_second=asps, wall_time=time.perf_counter() - t_wall, diverged=not ok,
-        initial_info=ic.info, history_bytes=hist.nbytes + cm_hist.nbytes)
+    def advance(self, progress=None):
+        """Run to ``g.steps`` (or until the state stops being finite), taking the snapshots."""
+        g = self.g
+        self._kernel(0)  # compile / load from cache outside the timed region
+        snap = set(g.snap_steps.tolist())
+        stops = sorted(snap | {g.steps} | ({g.K} if g.K < g.steps else set()))
+        if 0 in snap:
+            self.snaps_t.append(0.0)
+            self.snaps_s.append(self.st.copy())
+        chunk = max(1, CHUNK_AGENT_STEPS // self.st.shape[1])
+        for stop in stops:
+            while self.step < stop and self.ok:
+                t0 = time.perf_counter()
+                self.head, done, self.row, self.ok = self._kernel(min(stop - self.step, chunk))
+                self.kernel_time += time.perf_counter() - t0
+                self.step += done
+                if progress is not None:
+                    progress(self.step, g.steps)
+            if not self.ok:
+                break
+            if self.step == g.K:
+                # From step K on the delayed stage-1 value is the right limit at t = 0: the
+                # perturbed initial state replaces the history's left limit in its slot.
+                s0 = (self.head + 1) % (g.K + 1)
+                self.cm_hist[s0] = self.ic.state.mean(axis=1)
+                if not self.mean_field:
+                    self.hist[s0] = self.ic.state
+            if self.step in snap and self.step > 0:
+                self.snaps_t.append(self.step * g.dt)
+                self.snaps_s.append(self.st.copy())
 
 
 def _measure(ic, obs, p, fit_window):
