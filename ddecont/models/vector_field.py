@@ -98,14 +98,10 @@ class VectorField:
 
     # ------------------------------------------------------------- conveniences
     def parameter_vector(self, values: dict) -> np.ndarray:
-        """The parameter vector from ``{name: value}`` (defaults filled; names checked)."""
-        from .parse import ModelError
-        extra = sorted(set(values) - set(self.parameters))
-        if extra:
-            raise ModelError(f"unknown parameter {extra[0]!r}; the model has "
-                             f"{list(self.parameters)}")
-        out = dict(self.model.defaults)
-        out.update({k: float(v) for k, v in values.items()})
+        """The parameter vector from ``{name: value}``: defaults filled, names, finiteness and
+        positive delays checked (:func:`ddecont.models.derivation.parameter_values`)."""
+        from .derivation import parameter_values
+        out = parameter_values(self.model, values)
         return np.array([out[q] for q in self.parameters], dtype=float)
 
     def index(self, parameter: str) -> int:

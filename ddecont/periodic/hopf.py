@@ -26,6 +26,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import fsolve
 
+from ..bifurcation._nf_arith import characteristic_matrix as delta_matrix
+
 __all__ = ["HopfPoint", "characteristic_matrix", "hopf_points", "refine_hopf", "hopf_guess"]
 
 
@@ -49,14 +51,11 @@ class HopfPoint:
 
 
 def characteristic_matrix(vf, p, lam, xeq=None) -> np.ndarray:
-    """``Delta(lam)`` of the equilibrium at the parameter vector ``p``."""
+    """``Delta(lam)`` of the equilibrium at the parameter vector ``p`` (module doc), built by
+    the engine's :func:`ddecont.bifurcation._nf_arith.characteristic_matrix` from the
+    linearisation ``A_0, ..., A_m`` and the delays."""
     xeq = vf.equilibrium(p) if xeq is None else xeq
-    A = vf.linearisation(xeq, p)
-    tau = vf.delays(p)
-    D = lam * np.eye(vf.n) - A[0]
-    for Ak, tk in zip(A[1:], tau):
-        D = D - Ak * np.exp(-lam * tk)
-    return D
+    return delta_matrix(vf.linearisation(xeq, p), vf.delays(p), lam)
 
 
 def _smallest_eig(vf, p, omega):
