@@ -1,16 +1,24 @@
-"""``ddecont simulate``: one run of the swarm, Eq. (1), from a named state.
+"""``ddecont simulate``: one run of the swarm, Eq. (1), from a named state; or, with
+``--model FILE``, one run of any model file from its equilibrium plus a small perturbation.
 
 Prints a short summary (or, with ``--json``, exactly one JSON object) on stdout; progress goes to
-stderr.  ``--out FILE`` writes observables and snapshots (NPZ) for ``ddecont plot-sim``.
+stderr.  ``--out FILE`` writes observables and snapshots (NPZ) for ``ddecont plot-sim`` (with
+``--model``: the grid ``t`` and solution ``x``, NPZ).  The swarm's flags are refused with
+``--model`` and the model-file flags (``--set``, ``--initial``) without it.
 """
 
 from __future__ import annotations
 
 import sys
 
-from ._common import add_swarm_params, emit_json, swarm_params
+from ._common import MODEL_FLAGS, SWARM_FLAGS, add_swarm_params, emit_json, refuse_flags, \
+    swarm_params
 
 STATE_CHOICES = ("ring", "ring-split", "rotating", "random")
+#: Flags of the swarm's run only (refused with --model), besides ``SWARM_FLAGS``.
+SWARM_RUN_FLAGS = ("N", "K", "noise", "mean_field", "record_every", "snapshots")
+#: Flags of the model-file run only (refused without --model), besides ``MODEL_FLAGS``.
+MODEL_RUN_FLAGS = ("initial",)
 
 
 def register(subparsers) -> None:
@@ -19,19 +27,33 @@ def register(subparsers) -> None:
         description="Integrate Eq. (1) (RK4, dt = tau/K, Hermite history) from a perturbed ring "
                     "(Eq. 7), split ring, rotating state (Eqs. 8-9) or random swarm, and report "
                     "the growth rate and spectral peak of the perturbation and the final state.")
-    p.add_argument("--state", required=True, choices=STATE_CHOICES, help="initial state")
+    p.add_argument("--state", default=None, choices=STATE_CHOICES,
+                   help="initial state of the swarm (required without --model)")
     add_swarm_params(p)
-    p.add_argument("--N", required=True, help="number of agents (>= 2)")
+    p.add_argument("--N", default=None, help="number of agents (>= 2; required without --model)")
     p.add_argument("--t-end", required=True, dest="t_end", help="final time (> 0)")
-    p.add_argument("--dt", default=None, help="time step (rounded down to tau/K, K integer)")
+    p.add_argument("--dt", default=None, help="time step (rounded down to tau/K, K integer; with "
+                                              "--model: at most the smallest delay)")
     p.add_argument("--K", default=None, help="steps per delay (dt = tau/K); alternative to --dt")
     p.add_argument("--seed", default="0", help="random seed (default 0)")
-    p.add_argument("--noise", default="0", help="noise intensity D (<xi xi> = 2 D delta), default 0")
+    p.add_argument("--noise", default=None,
+                   help="noise intensity D (<xi xi> = 2 D delta), default 0")
     p.add_argument("--mean-field", action="store_true",
                    help="N >> 1 form a [Rcm(t-tau) - r_i] instead of the exact j != i sum")
     p.add_argument("--record-every", default=None, dest="record_every",
                    help="steps between observable records (default: about 0.1 time units)")
-    p.add_argument("--snapshots", default="5", help="number of snapshots saved with --out")
+    p.add_argument("--snapshots", default=None,
+                   help="number of snapshots saved with --out (default 5)")
+    p.add_argument("--perturbation", default=None,
+                   help="half-width of the uniform perturbation of the initial state (swarm: "
+                        "phases and radii, default 1e-5; --model: the constant history, "
+                        "default 1e-6)")
+    from .model_commands import add_model_options
+
+    add_model_options(p, ("--model", "--set"))
+    p.add_argument("--initial", action="append", default=[], metavar="VAR=V",
+                   help="--model: constant history VAR=V instead of the equilibrium value "
+                        "(repeatable)")
     p.add_argument("--out", default=None, help="write observables and snapshots to this NPZ file")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
@@ -51,6 +73,15 @@ def _int_or_none(name, text):
 
 
 def run(args) -> int:
+    if getattr(args, "model", None):
+        refuse_flags(args, SWARM_FLAGS + SWARM_RUN_FLAGS, model=True)
+        return run_model(args)
+    refuse_flags(args, MODEL_FLAGS + MODEL_RUN_FLAGS, model=False)
+    if args.state is None:
+        raise ValueError("parameter 'state' is required (--state ring|ring-split|rotating|"
+                         "random), or give --model FILE")
+    if args.N is None:
+        raise ValueError("parameter 'N' is required (--N)")
     from ..simulate import simulate
 
     params = swarm_params(args)
@@ -80,10 +111,13 @@ def run(args) -> int:
         res = simulate(args.state, a=params["a"], tau=params["tau"],
                        N=n_agents, t_end=args.t_end,
                        dt=args.dt, K=_int_or_none("K", args.K), seed=_int_or_none("seed", args.seed),
-                       noise=args.noise, mean_field=args.mean_field, m=params["m"],
+                       noise="0" if args.noise is None else args.noise,
+                       mean_field=args.mean_field, m=params["m"],
                        alpha=params["alpha"], beta=params["beta"],
                        record_every=_int_or_none("record_every", args.record_every),
-                       snapshots=_int_or_none("snapshots", args.snapshots), progress=progress)
+                       snapshots=_int_or_none("snapshots",
+                                              "5" if args.snapshots is None else args.snapshots),
+                       progress=progress, **_perturbation(args))
     finally:
         if bar is not None:
             bar.close()
@@ -106,4 +140,47 @@ def run(args) -> int:
         print(f"peak frequency  {res.peak_frequency:.6g} rad/time (lab frame)")
         print(f"final state     {res.final_state}")
         print(f"speed           {res.agent_steps_per_second:.3g} agent-steps/s")
+    return 0
+
+
+def _perturbation(args) -> dict:
+    """``{"perturbation": value}`` where ``--perturbation`` is given (the API's default else)."""
+    if args.perturbation is None:
+        return {}
+    from .._validation import check_finite
+
+    eps = check_finite("perturbation", args.perturbation)
+    if eps < 0:
+        raise ValueError(f"parameter 'perturbation' must be >= 0, got {eps!r}")
+    return {"perturbation": eps}
+
+
+def run_model(args) -> int:
+    """``ddecont simulate --model FILE``: :func:`ddecont.simulate.model_run.simulate_model`."""
+    from ..models.file import DDEModel
+    from ..simulate.model_run import simulate_model
+    from .model_commands import _assignment, _params
+
+    if args.out:
+        from .._io import check_output_path
+
+        check_output_path(args.out)
+    initial = dict(_assignment(item, "--initial", "VAR=V", item) for item in args.initial)
+    res = simulate_model(DDEModel.from_toml(args.model), _params(args), t_end=args.t_end,
+                         dt=args.dt, seed=_int_or_none("seed", args.seed), initial=initial,
+                         **_perturbation(args))
+    if args.out:
+        res.save(args.out)
+        print(f"ddecont simulate: wrote {args.out}", file=sys.stderr)
+    if res.diverged:
+        print("ddecont simulate: warning: the solution stopped being finite; run cut short",
+              file=sys.stderr)
+    if args.json:
+        emit_json(res.to_dict())
+        return 0
+    print(f"model {res.model}  t_end={res.run['t_end']:g} dt={res.run['dt']:.6g}  "
+          f"{', '.join(f'{k}={v:g}' for k, v in res.parameters.items())}")
+    print(f"growth rate     {res.growth_rate:.8g}  frequency {res.frequency:.8g}  (fit over t in "
+          f"[{res.growth_window[0]:.6g}, {res.growth_window[1]:.6g}]){'  ' + res.message if res.message else ''}")
+    print(f"final state     {', '.join(f'{k}={v:.8g}' for k, v in res.final.items())}")
     return 0

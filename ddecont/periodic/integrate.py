@@ -18,11 +18,20 @@ __all__ = ["Trajectory", "integrate", "period_from_crossings"]
 
 class Trajectory:
     """``t`` (grid), ``x`` (``(len(t), n)``), ``dx`` (``F`` on the grid), with
-    :meth:`__call__` the Hermite interpolant."""
+    :meth:`__call__` the Hermite interpolant.
 
-    def __init__(self, t, x, dx):
+    ``left = (k, d)``: at the grid point ``k`` (``t = 0``, where the history meets the
+    solution) the derivative jumps; ``dx[k]`` is the right derivative ``F`` and ``d`` the left
+    one (the history's), which the interval ``[t_{k-1}, t_k]`` uses.  Without it the
+    interpolant of the history's last interval would bend towards ``F(0)``, an error
+    ``O(dt)`` in the delayed values of the step ending at ``t = tau`` and ``O(dt^2)`` in the
+    solution.
+    """
+
+    def __init__(self, t, x, dx, left=None):
         self.t, self.x, self.dx = t, x, dx
         self.dt = t[1] - t[0]
+        self.left = left
 
     def __call__(self, s) -> np.ndarray:
         s = np.atleast_1d(np.asarray(s, dtype=float))
@@ -31,8 +40,14 @@ class Trajectory:
         u = ((s - self.t[i]) / h)[:, None]
         h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
         h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
+        d1 = self.dx[i + 1]
+        if self.left is not None:
+            at = (i + 1) == self.left[0]
+            if at.any():
+                d1 = d1.copy()
+                d1[at] = self.left[1]
         return (h00 * self.x[i] + h10 * h * self.dx[i] + h01 * self.x[i + 1]
-                + h11 * h * self.dx[i + 1])
+                + h11 * h * d1)
 
 
 def integrate(vf, p, history, t_end: float, dt: float) -> Trajectory:
@@ -59,7 +74,7 @@ def integrate(vf, p, history, t_end: float, dt: float) -> Trajectory:
         dx[:kh + 1] = (history(th + eps) - history(th - eps)) / (2 * eps)
     else:
         x[:kh + 1] = np.asarray(history, dtype=float)[None, :]
-    traj = Trajectory(t, x, dx)
+    traj = Trajectory(t, x, dx, left=(kh, dx[kh].copy()))
 
     def rhs(s, xs):
         lag = [traj(s - tk).T for tk in tau]
