@@ -123,3 +123,24 @@ def test_model_flags_without_model_are_refused(capsys):
     assert "--initial applies only with --model" in capsys.readouterr().err
     assert main(["simulate", "--a", "1", "--tau", "1", "--N", "4", "--t-end", "1"]) == 2
     assert "'state' is required" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("mean_field", [True, False])
+def test_the_swarm_kernel_is_a_fast_special_case(mean_field):
+    """N identical agents move as one: their common motion is the mean-field model file
+    ``examples/models/swarm_meanfield.toml`` (both coupling forms reduce to
+    ``a [r(t - tau) - r]``).  The numba kernel and the generic integrator use the same RK4 and
+    the same cubic Hermite history, so they agree to round-off."""
+    from ddecont.simulate import InitialCondition, simulate
+
+    s0 = np.array([0.3, -0.2, 0.4, 0.1])
+    N, a, tau, K = 3, 1.3, 2.0, 40
+    st = np.repeat(s0[:, None], N, axis=1)
+    ic = InitialCondition(st, lambda t: np.broadcast_to(st, (len(t), 4, N)).copy(), "random",
+                          1.0, {})
+    r = simulate(ic, a=a, tau=tau, N=N, t_end=30, K=K, mean_field=mean_field, snapshots=0)
+    model = DDEModel.from_toml("examples/models/swarm_meanfield.toml")
+    q = simulate_model(model, {"a": a, "tau": tau}, t_end=30, dt=tau / K, perturbation=0,
+                       initial=dict(zip(("z1", "z2", "w1", "w2"), s0)))
+    assert q.run["t_end"] == r.parameters["t_end"]
+    assert np.max(np.abs(r.final_configuration - q.x[-1][:, None])) < 1e-11

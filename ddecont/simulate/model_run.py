@@ -9,8 +9,9 @@ solution; global error ``O(dt^4)``) from a constant history
 
 ``x_0`` the model's equilibrium ``x*`` (or the values given in ``initial``) and ``u`` uniform
 in ``[-1, 1]^n`` from ``seed`` (``epsilon = perturbation``).  The swarm of Hindes et al. has
-its own fast kernel (:func:`ddecont.simulate.simulate`); this path serves every model file,
-the swarm's mean-field model included.
+its own fast kernel (:func:`ddecont.simulate.simulate`), a special case of this path: with
+identical agents it reproduces ``examples/models/swarm_meanfield.toml`` integrated here to
+round-off (``tests/test_simulate_model.py``).
 
 Measured: the leading exponent ``lam`` of the deviation ``y(t) = x(t) - x*`` over the
 second half of its linear phase (from ``t = 0`` until the size of the state, the sup-norm of
