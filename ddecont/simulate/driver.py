@@ -137,12 +137,7 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
     run.advance(progress)
 
     obs = observables_from_table(run.table[:run.row])
-    params = {"state": ic.kind, "a": p["a"], "tau": p["tau"], "N": N, "t_end": g.steps * g.dt,
-              "dt": g.dt, "K": g.K, "steps": g.steps, "seed": seed, "noise": D,
-              "mean_field": bool(mean_field), "form": "mean-field" if mean_field else "exact",
-              "m": p["m"], "alpha": p["alpha"], "beta": p["beta"],
-              "record_every": g.record_every, "perturbation": perturbation,
-              "tracked_agent": track}
+    params = run.parameters(seed=seed, noise=D, perturbation=perturbation)
     growth, peak = _measure(ic, obs, p, fit_window)
     final = "other" if not run.ok else classify(obs)
     asps = N * run.step / run.kernel_time if run.kernel_time > 0 else math.nan
@@ -216,6 +211,17 @@ class _Integration:
         _k.observe(self.st, 0.0, track, self.table[0])
         self.row, self.step, self.kernel_time, self.ok = 1, 0, 0.0, True
         self.snaps_t, self.snaps_s = [], []
+
+    def parameters(self, **extra) -> dict:
+        """``SimulationResult.parameters``: the run's model, grid and form, plus ``extra``."""
+        p, g, mf = self.p, self.g, self.mean_field
+        out = {"state": self.ic.kind, "a": p["a"], "tau": p["tau"], "N": self.st.shape[1],
+               "t_end": g.steps * g.dt, "dt": g.dt, "K": g.K, "steps": g.steps,
+               "seed": extra["seed"], "noise": extra["noise"], "mean_field": mf,
+               "form": "mean-field" if mf else "exact", "m": p["m"], "alpha": p["alpha"],
+               "beta": p["beta"], "record_every": g.record_every,
+               "perturbation": extra["perturbation"], "tracked_agent": self.track}
+        return out
 
     def _kernel(self, n):
         p, g = self.p, self.g
