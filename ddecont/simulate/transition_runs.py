@@ -37,7 +37,25 @@ def check_resume_path(out) -> None:
 
 
 class TransitionRuns:
-    """Runs (or replays from the ``out`` file) one simulation per ``tau``."""
+    """Runs (or replays from the ``out`` file) one simulation per ``tau``.
+
+    Parameters
+    ----------
+    state, method : str
+    p : dict
+        Checked parameters (``a, N, seed, m, alpha, beta, t_end, growth_t_end``); the runs last
+        ``t_end`` (classify) or ``growth_t_end`` (growth).
+    mean_field : bool
+    out : path or None
+        JSON-lines file: read (damaged lines dropped with a warning, records validated), then
+        every new run appended as it finishes.
+    progress : callable or None
+        ``progress(run)`` after each run.
+
+    Calling the object with ``tau`` returns the run's ``result`` dict (``final_state``,
+    ``returned``, ``growth_rate``, ...); :attr:`runs` lists ``{"tau", "result", "cached"}`` in
+    call order.
+    """
 
     def __init__(self, state, method, p, mean_field, out, progress):
         self.state, self.method, self.p = state, method, p
