@@ -80,7 +80,7 @@ def test_cli_json_matches_the_api_and_stability(capsys):
     assert main(argv) == 0
     d = json.loads(capsys.readouterr().out)
     for key in ("model", "variables", "parameters", "equilibrium", "history", "final",
-                "growth_rate", "frequency", "growth_window", "fit_residual", "diverged",
+                "growth_rate", "frequency", "growth_window", "fit_residual", "diverged", "t_reached",
                 "message", "t_end", "dt", "steps", "seed", "perturbation"):
         assert key in d
     assert d["parameters"]["r"] == 1.2 and d["equilibrium"] == {"x": 1.0}
@@ -144,3 +144,14 @@ def test_the_swarm_kernel_is_a_fast_special_case(mean_field):
                        initial=dict(zip(("z1", "z2", "w1", "w2"), s0)))
     assert q.run["t_end"] == r.parameters["t_end"]
     assert np.max(np.abs(r.final_configuration - q.x[-1][:, None])) < 1e-11
+
+
+def test_a_blow_up_is_cut_and_said(capsys):
+    """``x' = x^2 - x(t - 1)`` from the history ``x = 3``: on ``[0, 1]`` it is ``x' = x^2 - 3``,
+    which blows up at ``t = ln((3 + sqrt 3)/(3 - sqrt 3)) / (2 sqrt 3) = 0.380``; the run stops
+    (before ``t = 1``) with ``diverged`` and a message, and keeps the finite part."""
+    model = DDEModel.from_string(LINEAR.replace("-k*x(t - tau)", "x(t)**2 - k*x(t - tau)")
+                                 .replace("k = 0.7", "k = 1.0"))
+    r = simulate_model(model, t_end=5.0, perturbation=0, initial={"x": 3.0})
+    assert r.diverged and 0 < r.t[-1] < 1.0 and np.all(np.isfinite(r.x))
+    assert math.isnan(r.growth_rate) and r.message

@@ -66,7 +66,8 @@ class ModelSimulation(JsonResult):
     fit_residual : float
         RMS of the linear-prediction residual relative to the RMS of the samples.
     diverged : bool
-        The solution stopped being finite (cut there).
+        The solution stopped being finite (cut there; ``final`` is the last finite state, at
+        ``t_reached`` in the JSON).
     run : dict
         ``t_end``, ``dt``, ``steps``, ``seed``, ``perturbation``, ``wall_time``.
     """
@@ -90,7 +91,8 @@ class ModelSimulation(JsonResult):
             "history": self.history, "final": self.final,
             "growth_rate": self.growth_rate, "frequency": self.frequency,
             "growth_window": list(self.growth_window), "fit_residual": self.fit_residual,
-            "diverged": self.diverged, "message": self.message, **self.run})
+            "diverged": self.diverged, "t_reached": float(self.t[-1]) if self.t.size else 0.0,
+            "message": self.message, **self.run})
 
     def save(self, path) -> None:
         """Write ``t``, ``x`` and the :meth:`to_dict` metadata (``meta``, JSON) to an NPZ file,
