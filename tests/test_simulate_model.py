@@ -138,9 +138,11 @@ def test_the_swarm_kernel_is_a_fast_special_case(mean_field):
     st = np.repeat(s0[:, None], N, axis=1)
     ic = InitialCondition(st, lambda t: np.broadcast_to(st, (len(t), 4, N)).copy(), "random",
                           1.0, {})
-    r = simulate(ic, a=a, tau=tau, N=N, t_end=30, K=K, mean_field=mean_field, snapshots=0)
+    # t_end = 20: the state moves away from the (unstable) rest state at rate ~0.23, so the
+    # round-off of the two codes (the kernel reassociates sums) grows like e^{0.23 t}
+    r = simulate(ic, a=a, tau=tau, N=N, t_end=20, K=K, mean_field=mean_field, snapshots=0)
     model = DDEModel.from_toml("examples/models/swarm_meanfield.toml")
-    q = simulate_model(model, {"a": a, "tau": tau}, t_end=30, dt=tau / K, perturbation=0,
+    q = simulate_model(model, {"a": a, "tau": tau}, t_end=20, dt=tau / K, perturbation=0,
                        initial=dict(zip(("z1", "z2", "w1", "w2"), s0)))
     assert q.run["t_end"] == r.parameters["t_end"]
     assert np.max(np.abs(r.final_configuration - q.x[-1][:, None])) < 1e-11
