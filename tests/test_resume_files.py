@@ -81,11 +81,11 @@ def test_resume_file_that_is_a_folder_is_refused(first_run):
 
 # ------------------------------------------------------------------ transitions / sweeps
 def _runner(out):
-    from ddecont.simulate.transitions import _Runner
+    from ddecont.simulate.transitions import TransitionRuns
 
     p = {"a": 3.0, "N": 6, "seed": 0, "m": 1.0, "alpha": 1.0, "beta": 1.0, "t_end": 5.0,
          "growth_t_end": 5.0}
-    return _Runner("ring", "classify", p, False, out, None)
+    return TransitionRuns("ring", "classify", p, False, out, None)
 
 
 def _good_record(tau=1.5):

@@ -59,12 +59,12 @@ def add_model_options(parser, names=("--model", "--set", "--json")) -> None:
             parser.add_argument(n, **_OPTIONS[n])
 
 
-def _load(args):
+def load_model(args):
     from ..models.file import DDEModel
     return DDEModel.from_toml(args.model)
 
 
-def _assignment(part: str, flag: str, usage: str, item: str) -> tuple[str, float]:
+def parse_assignment(part: str, flag: str, usage: str, item: str) -> tuple[str, float]:
     """``NAME=NUMBER`` of a ``--set`` or ``--guess`` item, with messages naming the flag."""
     if "=" not in part:
         raise ValueError(f"{flag} expects {usage}, got {item!r}")
@@ -75,8 +75,8 @@ def _assignment(part: str, flag: str, usage: str, item: str) -> tuple[str, float
         raise ValueError(f"{flag} {k.strip()}: {v!r} is not a number") from None
 
 
-def _params(args) -> dict:
-    return dict(_assignment(item, "--set", "P=V", item) for item in args.set or [])
+def model_params(args) -> dict:
+    return dict(parse_assignment(item, "--set", "P=V", item) for item in args.set or [])
 
 
 def _write_out(args, obj) -> None:
@@ -108,7 +108,7 @@ def run_stability_model(args) -> int:
     k = 2 if k is None else k
     if not 1 <= k <= MAX_N_ROOTS:
         raise ValueError(f"parameter 'n-roots' must be an integer in 1..{MAX_N_ROOTS}, got {k}")
-    res = stability(_load(args), k, params=_params(args))
+    res = stability(load_model(args), k, params=model_params(args))
     _write_out(args, res.to_dict())
     if args.json:
         emit_json(res.to_dict())
@@ -151,7 +151,7 @@ def _curve(args):
     if args.n is not None and not 2 <= args.n <= MAX_GRID:
         raise ValueError(f"parameter 'n' (--n, grid points in P1) must be from 2 to {MAX_GRID}, "
                          f"got {args.n}")
-    model = _load(args)
+    model = load_model(args)
     if not args.free:
         raise ValueError("--free P1 P2 is required")
     p1, p2 = args.free
@@ -159,7 +159,7 @@ def _curve(args):
         raise ValueError("--free: the two free parameters must differ")
     r = _ranges(args, p1, p2)
     curve = stability_locus(model, args.kind, p1, p2, r[p1], r[p2],
-                            n=25 if args.n is None else args.n, fixed=_params(args),
+                            n=25 if args.n is None else args.n, fixed=model_params(args),
                             progress=_progress(args, "curve"), **_resume(args),
                             **_isolas(args))
     return model, curve
@@ -235,7 +235,7 @@ def run_points_model(args) -> int:
 
 
 def _guesses(args) -> list:
-    return [dict(_assignment(part, "--guess", "X=V[,Y=W...]", item) for part in item.split(","))
+    return [dict(parse_assignment(part, "--guess", "X=V[,Y=W...]", item) for part in item.split(","))
             for item in args.guess or []]
 
 
@@ -257,11 +257,11 @@ def run_equilibria_model(args) -> int:
     if args.plot:
         from .._io import check_figure_path
         check_figure_path(args.plot)              # before the run, not after it
-    model = _load(args)
+    model = load_model(args)
     prog = None if args.quiet else (
         lambda msg: print(f"ddecont model equilibria: {msg}", file=sys.stderr))
     res = equilibria(model, args.free, _free_range(args), guesses=_guesses(args),
-                     params=_params(args), progress=prog, **_resume(args))
+                     params=model_params(args), progress=prog, **_resume(args))
     if args.plot:
         from ..plotting.models import equilibria_figure, save_plot
         save_plot(equilibria_figure(res), args.plot)
@@ -281,7 +281,7 @@ def run_equilibria_model(args) -> int:
 
 def run_derive_model(args) -> int:
     """Characteristic matrix and determinant of the model's equilibrium."""
-    d = _load(args).derive()
+    d = load_model(args).derive()
     if args.json:
         emit_json(d.to_dict())
     else:

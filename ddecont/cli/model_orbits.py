@@ -36,7 +36,7 @@ def run_orbits_model(args) -> int:
     """Continue the orbit branch; JSON with ``points``, ``special_points``, ``status``."""
     from ..models.file import DDEModel
     from ..models.orbits import model_orbits
-    from .model_commands import _params
+    from .model_commands import model_params
     name, lo, hi = args.range
     if name != args.free:
         raise ValueError(f"--range names {name!r} but the free parameter is {args.free!r}")
@@ -50,7 +50,7 @@ def run_orbits_model(args) -> int:
         from .._io import check_figure_path
         check_figure_path(args.plot)              # before the run, not after it
     model = DDEModel.from_toml(args.model)
-    br = model_orbits(model, args.free, lo, hi, from_hopf=args.from_hopf, fixed=_params(args),
+    br = model_orbits(model, args.free, lo, hi, from_hopf=args.from_hopf, fixed=model_params(args),
                       L=args.intervals, d=args.degree, max_steps=args.max_steps,
                       from_simulation=args.from_simulation, switch_period_doubling=args.switch_pd)
     out = br.to_dict()

@@ -18,15 +18,15 @@ def run_normal_form_model(args) -> int:
     import mpmath
 
     from ..models.normal_form import amplitude_estimate, first_lyapunov, refine_hopf
-    from .model_commands import _load, _params
-    model = _load(args)
+    from .model_commands import load_model, model_params
+    model = load_model(args)
     if args.free not in model.parameters:
         raise ValueError(f"--free: {args.free!r} is not a parameter of the model "
                          f"{list(model.parameters)}")
     if not args.omega > 0:
         raise ValueError(f"--omega must be positive, got {args.omega}")
     digits = args.digits
-    params, omega = refine_hopf(model, _params(args), args.omega, args.free, dps=digits)
+    params, omega = refine_hopf(model, model_params(args), args.omega, args.free, dps=digits)
     nf = first_lyapunov(model, params, omega, dps=digits, parameter=args.free)
     nf_float = first_lyapunov(model, {k: float(v) for k, v in params.items()}, float(omega),
                               parameter=args.free)

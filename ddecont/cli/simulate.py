@@ -159,14 +159,14 @@ def run_model(args) -> int:
     """``ddecont simulate --model FILE``: :func:`ddecont.simulate.model_run.simulate_model`."""
     from ..models.file import DDEModel
     from ..simulate.model_run import simulate_model
-    from .model_commands import _assignment, _params
+    from .model_commands import parse_assignment, model_params
 
     if args.out:
         from .._io import check_output_path
 
         check_output_path(args.out)
-    initial = dict(_assignment(item, "--initial", "VAR=V", item) for item in args.initial)
-    res = simulate_model(DDEModel.from_toml(args.model), _params(args), t_end=args.t_end,
+    initial = dict(parse_assignment(item, "--initial", "VAR=V", item) for item in args.initial)
+    res = simulate_model(DDEModel.from_toml(args.model), model_params(args), t_end=args.t_end,
                          dt=args.dt, seed=_int_or_none("seed", args.seed), initial=initial,
                          **_perturbation(args))
     if args.out:

@@ -82,9 +82,9 @@ def model_orbits(model, free: str, lo: float, hi: float, *, from_hopf: int = 1,
                          "linear model: at the Hopf point the orbits form a family of every "
                          "amplitude, elsewhere there are none; nothing to continue",
                          start.info)
-        from ..periodic.continuation import _point, _Runner
-        R = _Runner(start, free, (lo, hi), ORBIT_PARAMETERS, None, True)
-        br.points.append(_point(R.system, free, start.p, start.Z, R.floquet(start.Z), 0.0))
+        from ..periodic.continuation import orbit_point, OrbitRunner
+        R = OrbitRunner(start, free, (lo, hi), ORBIT_PARAMETERS, None, True)
+        br.points.append(orbit_point(R.system, free, start.p, start.Z, R.floquet(start.Z), 0.0))
     else:
         br = continue_orbits(start, free, (lo, hi),
                              params=ORBIT_PARAMETERS.replace(max_steps=max_steps))

@@ -38,7 +38,7 @@ import scipy.sparse as sps
 __all__ = ["CollocationSystem"]
 
 
-def _kron_rows(rows, cols, vals, A, n):
+def kron_rows(rows, cols, vals, A, n):
     """Triplets of the block matrix ``[A[r] * v]`` for scalar entries ``(r, c, v)``."""
     a = np.arange(n)
     R = (rows[:, None, None] * n + a[None, :, None]) + 0 * a[None, None, :]
@@ -137,7 +137,7 @@ class CollocationSystem:
 
         def add(op, A):
             c, v = op
-            r_, c_, v_ = _kron_rows(pr, c.ravel(), v.ravel(), A, n)
+            r_, c_, v_ = kron_rows(pr, c.ravel(), v.ravel(), A, n)
             rows.append(r_), cols.append(c_), vals.append(v_)
 
         add(self._D0, np.broadcast_to(np.eye(n), (M, n, n)))

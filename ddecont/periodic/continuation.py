@@ -60,7 +60,7 @@ def _pvec(p, free, value):
     return q
 
 
-def _point(system, name, p, Z, fl, res):
+def orbit_point(system, name, p, Z, fl, res):
     U, T, _ = system.split(Z[:-1])
     return OrbitPoint(name, Z[-1], T, U.copy(), system.mesh, _pvec(p, system.free, Z[-1]),
                       system.vf.variables, fl, res)
@@ -75,7 +75,7 @@ def _transfer(old, new, Z):
     return np.concatenate([old.mesh.transfer(U, new.mesh).ravel(), [T], mu, [Z[-1]]])
 
 
-class _Runner:
+class OrbitRunner:
     def __init__(self, start, name, bounds, params, period_max, compute_floquet):
         self.vf, self.name, self.p = start.vf, name, start.p
         self.lo, self.hi = bounds
@@ -153,7 +153,7 @@ def _events(R, name, Z, t, h, fls, gfolds, index) -> list:
         cz, flz, g = got
         if abs(g) > 1e-6:
             continue  # a collision of multipliers off the circle, not a crossing
-        orb = _point(R.system, name, R.p, cz.Z, flz, cz.residual)
+        orb = orbit_point(R.system, name, R.p, cz.Z, flz, cz.residual)
         mu = flz.multipliers[np.argmin(np.abs(np.abs(flz.multipliers) - 1))] \
             if flz is not None and len(flz.multipliers) else complex("nan")
         out.append({"kind": kind, "index": index, name: orb.value, "period": orb.period,
@@ -168,13 +168,13 @@ def continue_orbits(start: OrbitStart, name: str, bounds, *, params=None, adapt_
     ``bounds = (lo, hi)`` (module doc).  Never raises after input checks: the
     result carries ``status`` and ``message``."""
     P = ORBIT_PARAMETERS if params is None else params
-    R = _Runner(start, name, bounds, P, period_max, compute_floquet)
+    R = OrbitRunner(start, name, bounds, P, period_max, compute_floquet)
     ctrl = StepController(P)
     Z, t = np.array(start.Z, float), np.array(start.t, float)
     T0 = R.system.split(Z[:-1])[1]
     period_max = 50 * T0 if period_max is None else period_max
     fl = R.floquet(Z)
-    pts = [_point(R.system, name, R.p, Z, fl, float(np.max(np.abs(
+    pts = [orbit_point(R.system, name, R.p, Z, fl, float(np.max(np.abs(
         R.system.residual(Z[:-1], _pvec(R.p, start.free, Z[-1]))))))]
     special, status, message = [], "max_steps", f"step budget of {P.max_steps} steps used"
     h = P.h_initial
@@ -198,13 +198,13 @@ def continue_orbits(start: OrbitStart, name: str, bounds, *, params=None, adapt_
             R.system.set_reference(R.system.split(Z[:-1])[0])
             cb = bordered_correct(R.system, R.p, Zb, e, tol=P.tol_residual)
             if cb.converged:
-                pts.append(_point(R.system, name, R.p, cb.Z, R.floquet(cb.Z), cb.residual))
+                pts.append(orbit_point(R.system, name, R.p, cb.Z, R.floquet(cb.Z), cb.residual))
             status, message = "bounds", f"{name} reached {bound:g}"
             break
         fln = R.floquet(Zn)
         gfold_n = R.fold_test(Zn, t)
         special += _events(R, name, Z, t, h, (fl, fln), (gfold, gfold_n), len(pts))
-        pts.append(_point(R.system, name, R.p, Zn, fln, c.residual))
+        pts.append(orbit_point(R.system, name, R.p, Zn, fln, c.residual))
         fl = fln
         U, T, _ = R.system.split(Zn[:-1])
         if np.max(np.ptp(U, axis=0)) < amplitude_min:

@@ -28,7 +28,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
-from .collocation import _kron_rows
+from .collocation import kron_rows
 
 __all__ = ["FloquetResult", "monodromy", "floquet"]
 
@@ -106,7 +106,7 @@ def monodromy(system, z, p):
 
     def add(op, A):
         cc, v = op
-        r_, c_, v_ = _kron_rows(pr, (cc - g0).ravel(), v.ravel(), A, n)
+        r_, c_, v_ = kron_rows(pr, (cc - g0).ravel(), v.ravel(), A, n)
         rows.append(r_), cls.append(c_), vals.append(v_)
 
     add(mesh.locate(c, derivative=True), np.broadcast_to(np.eye(n), (M, n, n)))

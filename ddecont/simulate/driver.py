@@ -16,7 +16,7 @@ import numpy as np
 from .._validation import check_finite, check_params, check_int
 from . import kernel as _k
 from . import limits as _limits
-from .initial import PERTURBATION, initial_condition, _check_n
+from .initial import PERTURBATION, initial_condition, check_n
 from .observables import classify, growth_rate, linear_phase, order_parameters, peak_frequency
 from .result import SimulationResult, observables_from_table
 
@@ -155,7 +155,7 @@ def simulate(state, a, tau, N, t_end, dt=None, K=None, seed=0, noise=0.0, mean_f
 def _check_model(a, tau, m, alpha, beta, t_end, N, noise, seed):
     """Checked ``(params, N, D, seed)``; the message of a bad one names it."""
     p = check_params(a=a, tau=tau, m=m, alpha=alpha, beta=beta, t_end=t_end)
-    N = _check_n(N)
+    N = check_n(N)
     D = check_finite("noise", noise)
     if D < 0:
         raise ValueError(f"parameter 'noise' must be >= 0, got {D!r}")

@@ -66,7 +66,7 @@ class InitialCondition:
         return f"InitialCondition(kind={self.kind!r}, N={self.N}, info={self.info})"
 
 
-def _check_n(N) -> int:
+def check_n(N) -> int:
     if isinstance(N, bool) or not float(N).is_integer():
         raise ValueError(f"parameter 'N' must be an integer >= 2, got {N!r}")
     N = int(N)
@@ -115,7 +115,7 @@ def ring_initial(*, a, tau, N, m=1.0, alpha=1.0, beta=1.0, rng=None,
     ``rho_j = sqrt(m alpha/(beta a))``, ``phi_j = 2 pi (j-1)/N + sqrt(a/m) t``; history: the ring
     rotating on ``[-tau, 0]``; state at 0 perturbed by ``A_j, B_j``.
     """
-    N = _check_n(N)
+    N = check_n(N)
     rs = ring_state(a=a, tau=tau, m=m, alpha=alpha, beta=beta)
     rng = np.random.default_rng(rng)
     eps = _check_eps(perturbation)
@@ -138,7 +138,7 @@ def ring_split_initial(*, a, tau, N, m=1.0, alpha=1.0, beta=1.0, rng=None,
     same radius.  Each sub-ring is uniformly spaced; the clockwise one is staggered by half its
     spacing so that no two agents start at the same point.
     """
-    N = _check_n(N)
+    N = check_n(N)
     rs = ring_state(a=a, tau=tau, m=m, alpha=alpha, beta=beta)
     rng = np.random.default_rng(rng)
     eps = _check_eps(perturbation)
@@ -168,7 +168,7 @@ def rotating_initial(*, a, tau, N, m=1.0, alpha=1.0, beta=1.0, branch=0, rng=Non
     StateDoesNotExist
         When Eqs. (8)-(9) have no solution (from :func:`ddecont.models.swarm.states.rotating_state`).
     """
-    N = _check_n(N)
+    N = check_n(N)
     st = rotating_state(a=a, tau=tau, m=m, alpha=alpha, beta=beta, branch=branch)
     rng = np.random.default_rng(rng)
     eps = _check_eps(perturbation)
@@ -186,7 +186,7 @@ def random_initial(*, a, tau, N, m=1.0, alpha=1.0, beta=1.0, rng=None,
     (twice the ring radius), velocities of the free speed ``sqrt(alpha/beta)`` in uniformly
     random directions.  History: ballistic motion ``r_i(t) = r_i(0) + v_i t`` on ``[-tau, 0]``.
     """
-    N = _check_n(N)
+    N = check_n(N)
     p = check_params(a=a, tau=tau, m=m, alpha=alpha, beta=beta)
     rng = np.random.default_rng(rng)
     L = 2.0 * math.sqrt(p["m"] * p["alpha"] / (p["beta"] * p["a"]))

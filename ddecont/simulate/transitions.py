@@ -71,8 +71,6 @@ __all__ = ["find_transition", "predicted_transition", "TransitionResult", "STATE
            "RETURNS_TO", "PREDICTION_BASIS", "DEFAULT_GROWTH_T_END", "DEFAULT_BRACKET",
            "default_growth_t_end", "finite_n_basis", "predicted_transition_finite_n"]
 
-#: The runner's name before the split (``tests/test_resume_files.py`` builds one directly).
-_Runner = TransitionRuns
 #: Default bracket: tau_predicted * (1 - DEFAULT_BRACKET), tau_predicted * (1 + 1.25 DEFAULT_BRACKET).
 DEFAULT_BRACKET = 0.02
 MAX_EXPAND = 6
