@@ -28,11 +28,13 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import stat
 import sys
+from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["cache_dir", "source_hash", "entry_path", "load", "store", "discard", "warn",
+__all__ = ["cache_dir", "source_hash", "sympy_version", "entry_path", "load", "store", "discard", "warn",
            "FORMAT", "MAX_ENTRY_BYTES"]
 
 #: Version of the entry layout (bumped when it changes).
@@ -115,6 +117,26 @@ def source_hash(paths, *extra: str) -> str:
         h.update(Path(p).read_bytes())
         h.update(b"\0")
     return h.hexdigest()
+
+
+@lru_cache(maxsize=None)
+def sympy_version() -> str:
+    """The installed sympy's version, read from ``sympy/release.py`` without importing sympy
+    (``importlib.metadata`` costs about 0.07 s of start-up), for source keys."""
+    import importlib.util
+
+    spec = importlib.util.find_spec("sympy")
+    if spec is not None and spec.origin:
+        try:
+            text = (Path(spec.origin).parent / "release.py").read_text(encoding="utf-8")
+        except OSError:
+            text = ""
+        m = re.search(r"""^__version__\s*=\s*['"]([^'"]+)['"]""", text, re.M)
+        if m:
+            return m.group(1)
+    from importlib.metadata import version
+
+    return version("sympy")
 
 
 def _slug(name: str) -> str:

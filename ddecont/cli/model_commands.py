@@ -93,7 +93,7 @@ def _check_out(args) -> None:
 def run_stability_model(args) -> int:
     """Stability of the model's equilibrium at the parameters (``stable``, ``unstable``,
     ``rightmost``)."""
-    from ..models.analysis import stability
+    from ..models.stability import stability
     _check_out(args)
     k = getattr(args, "n_roots", None)
     k = 2 if k is None else k

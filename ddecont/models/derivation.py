@@ -1,4 +1,4 @@
-"""From a :class:`~ddecont.models.file.DDEModel` to its characteristic function.
+"""From a :class:`~ddecont.models.file.DDEModel` to its characteristic function, symbolically.
 
 1. The equilibrium ``x*``: given (and proved: every right-hand side simplifies
    to 0 there), or solved in closed form by sympy, or -- when neither works --
@@ -11,70 +11,34 @@
 3. ``f(lam) = det Delta(lam)`` as a
    :class:`~ddecont.characteristic.CharacteristicFunction` whose parameters
    are the model's, followed (numeric case) by the equilibrium coordinates.
+
+This is the cold path: :func:`linearise` does steps 1-2 and
+:func:`characteristic` step 3; the numeric functions of the result are
+generated from them and (for a model file) cached by
+:mod:`ddecont.models.derivation_cache`, which :func:`derive` and
+:meth:`DDEModel.derive <ddecont.models.file.DDEModel.derive>` go through.
 """
 
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import root
 
-from .._result import JsonResult
-from .._validation import check_finite
-from ..bifurcation.blocks import EquationBlock
-from ..characteristic import LAM, CharacteristicFunction, NeutralRoot, merge_params
+from ..characteristic import LAM, CharacteristicFunction, NeutralRoot
 from ..symbolic.charmatrix import (characteristic_determinant, characteristic_matrix,
                                    delay_jacobians, repeated_factor)
 from ..symbolic.neutral import neutral_root, prove_root
+from .linearization import ModelDerivation, delay_matrices, parameter_values
 from .parse import ModelError
 
-__all__ = ["ModelDerivation", "derive", "delay_matrices", "parameter_values"]
+__all__ = ["ModelDerivation", "Linearisation", "linearise", "characteristic", "derive",
+           "delay_matrices", "parameter_values"]
 
 #: From this many variables on, the (slow) symbolic derivation reports progress on stderr.
 PROGRESS_VARIABLES = 5
-#: Largest equilibrium residual ``max|F(x*)|`` accepted from the numeric solver.
-EQ_TOL = 1e-9
-
-
-def _fmt(vals: dict) -> str:
-    return ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}"
-                     for k, v in vals.items())
-
-
-def _defined_checks(rhs, cur, delayed, to_cur, psyms):
-    """Numeric ``F(x; p)`` and all Jacobian entries ``dF/dx(t), dF/dx(t - tau_k)`` at
-    ``x(t - tau_k) = x(t)``, from the right-hand sides as written."""
-    F = sp.Matrix(rhs)
-    allx = list(cur) + [s for syms in delayed.values() for s in syms]
-    J = F.jacobian(allx).xreplace(to_cur)
-    args = list(cur) + list(psyms)
-    return (sp.lambdify(args, F.xreplace(to_cur), "numpy"), sp.lambdify(args, J, "numpy"))
-
-
-def parameter_values(model, params) -> dict:
-    """The model's parameters (defaults filled, ``params`` a mapping), checked: known names,
-    finite values, delays positive.  Needs no derivation."""
-    extra = sorted(set(params) - set(model.parameters))
-    if extra:
-        raise ModelError(f"unknown parameter {extra[0]!r}; the model has "
-                         f"{list(model.parameters)}")
-    vals = dict(model.defaults)
-    for k, v in params.items():
-        vals[k] = check_finite(k, v)
-    delay_fns = model.memo("delay_functions", lambda: [
-        (d, sp.lambdify([sp.Symbol(p) for p in model.parameters], d, "math"))
-        for d in model.delays])
-    pv = [vals[p] for p in model.parameters]
-    for d, fn in delay_fns:
-        try:
-            dv = fn(*pv)
-        except (ValueError, ZeroDivisionError, OverflowError):
-            dv = float("nan")
-        if not (isinstance(dv, (int, float)) and dv > 0):
-            raise ModelError(f"delay {d} must be positive, got {dv}")
-    return vals
 
 
 def _simplify(e):
@@ -82,175 +46,116 @@ def _simplify(e):
     return sp.simplify(e) if sp.count_ops(e) < 400 else e
 
 
-class ModelDerivation(JsonResult):
-    """Characteristic matrix, determinant and function of a model's equilibrium.
+class Linearisation:
+    """The symbolic side of a derivation (attributes as in :class:`ModelDerivation`), and the
+    expressions its numeric functions are generated from.
 
-    Attributes
-    ----------
-    model : DDEModel
-    equilibrium : dict
-        ``{variable: expression}`` (symbols ``<x>_eq`` in the numeric case).
-    equilibrium_kind : {"symbolic", "numeric"}
-    equilibrium_source : {"given", "solved"}
-    equilibrium_names : tuple of str
-        Names of the numeric equilibrium unknowns (empty when symbolic).
-    jacobians : dict
-        ``{0: A_0, tau_k: A_k}``.
-    matrix : sympy.Matrix
-        ``Delta(lam)``.
-    determinant : sympy.Expr
-    cf : CharacteristicFunction
+    ``cur`` (symbols of ``x(t)``), ``psyms`` (parameters), ``checks`` (the right-hand
+    sides as written at ``x(t - tau) = x(t)`` and all their Jacobian entries),
+    ``numeric`` (``(xs, F(xs; p), guess)`` when the equilibrium is solved numerically),
+    ``factor`` (``(h, k)`` of ``det = c h**k``, or ``(None, 1)``), ``t0`` (start time).
     """
 
-    def __init__(self, model, equilibrium, kind, source, eq_names, jacobians, matrix,
-                 determinant, cf, numeric=None):
-        self.model = model
-        self.equilibrium = equilibrium
-        self.equilibrium_kind = kind
-        self.equilibrium_source = source
-        self.equilibrium_names = tuple(eq_names)
-        self.jacobians = jacobians
-        self.matrix = matrix
-        self.determinant = determinant
-        self.cf = cf
-        self._numeric = numeric
-        self._defined = None
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
 
-    # ------------------------------------------------------------ values
-    def parameter_values(self, params=None, /, **kw) -> dict:
-        """Model parameters (defaults filled), checked: finite, delays positive.
 
-        ``params`` is a mapping ``{name: value}`` (any names the model declares);
-        keywords are accepted too and override it (fixed-name callers only).
-        """
-        return parameter_values(self.model, merge_params(params, kw))
+def _numeric_unknowns(model, eqs, cur):
+    """Names ``<x>_eq`` (made unique), their symbols and ``F(x_eq; p)``."""
+    taken = set(model.parameters) | set(model.variables)
+    names = []
+    for v in model.variables:
+        n = f"{v}_eq"
+        while n in taken:
+            n += "_"
+        names.append(n)
+    xs = [sp.Symbol(n) for n in names]
+    return names, xs, sp.Matrix([e.xreplace(dict(zip(cur, xs))) for e in eqs])
 
-    def solve_equilibrium(self, params=None, /, **kw) -> dict:
-        """``{variable: value}`` of the equilibrium at these parameters (floats)."""
-        vals = self.parameter_values(merge_params(params, kw))
-        if self._numeric is None:
-            subs = {sp.Symbol(k): v for k, v in vals.items()}
-            return {v: self._real_value(v, e, subs, vals) for v, e in self.equilibrium.items()}
-        F, J, guess = self._numeric
-        pv = [vals[p] for p in self.model.parameters]
-        x0 = np.array([float(sp.N(g.subs({sp.Symbol(k): v for k, v in vals.items()})))
-                       for g in guess])
-        sol = root(lambda x: np.asarray(F(*x, *pv), float).ravel(), x0,
-                   jac=lambda x: np.asarray(J(*x, *pv), float), method="hybr")
-        res = np.max(np.abs(np.asarray(F(*sol.x, *pv), float))) if np.all(
-            np.isfinite(sol.x)) else np.inf
-        if not res <= EQ_TOL * (1 + np.max(np.abs(sol.x))):
-            raise ModelError(f"equilibrium: cannot be found numerically at {vals} from the "
-                             f"guess {dict(zip(self.model.variables, x0.tolist()))} "
-                             f"(residual {res:.2g}); give 'equilibrium' or 'equilibrium_guess'")
-        return dict(zip(self.model.variables, (float(x) for x in sol.x)))
 
-    def _real_value(self, v, e, subs, vals) -> float:
-        """The value of the closed-form equilibrium coordinate ``v = e``: finite and real."""
-        try:
-            z = complex(sp.N(e.subs(subs)))
-        except (TypeError, ValueError, OverflowError, ZeroDivisionError):
-            z = complex("nan")
-        if not (np.isfinite(z.real) and np.isfinite(z.imag)) or abs(z.imag) > 1e-12 * max(
-                1.0, abs(z.real)):
-            raise ModelError(f"{self.model.source}: equilibrium: {v} = {e} is not a finite "
-                             f"real number at {_fmt(vals)} (= {z:.6g})")
-        return z.real
+def linearise(model) -> Linearisation:
+    """Equilibrium, Jacobians, ``Delta(lam)`` and its (factored) determinant of ``model``.
 
-    def check_defined(self, vals: dict, eq: dict) -> None:
-        """Refuse an equilibrium where the right-hand side or its Jacobians are not finite,
-        or which is not an equilibrium (``max|F(x*)| > 1e-8 (1 + |x*|)(1 + |J|)``).
+    Raises
+    ------
+    ModelError
+        If a given equilibrium is not one.
+    """
+    n_vars = len(model.variables)
+    t0 = time.perf_counter()
+    if n_vars >= PROGRESS_VARIABLES:
+        print(f"ddecont: {model.source}: deriving the characteristic determinant of {n_vars} "
+              f"variables symbolically (this can take minutes)...", file=sys.stderr, flush=True)
+    cur, delayed, rhs = model.state_symbols()
+    to_cur = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
+    eqs = [r.xreplace(to_cur) for r in rhs]
+    psyms = [sp.Symbol(p) for p in model.parameters]
+    eq, source, guess = _equilibrium(model, cur, eqs)
+    numeric, eq_names = None, ()
+    if eq is None:
+        eq_names, xs, Fv = _numeric_unknowns(model, eqs, cur)
+        eq = dict(zip(model.variables, xs))
+        numeric = (xs, Fv, guess)
+    sub = {c: eq[v] for c, v in zip(cur, model.variables)}
+    jac = delay_jacobians(rhs, cur, delayed, sub)
+    if numeric is None and source == "given" and all(v > 0 for v in model.defaults.values()):
+        pos = {sp.Symbol(p): sp.Symbol(p, positive=True) for p in model.parameters}
+        back = {v: k for k, v in pos.items()}
+        jac = {k: A.applyfunc(lambda e: _simplify(sp.powdenest(e.xreplace(pos), force=True)
+                                                  ).xreplace(back)) for k, A in jac.items()}
+    jac = {k: A.applyfunc(_simplify) for k, A in jac.items()}
+    det, factored = characteristic_determinant(jac, LAM, _simplify)
+    F = sp.Matrix(rhs)
+    allx = list(cur) + [s for syms in delayed.values() for s in syms]
+    checks = (F.xreplace(to_cur), F.jacobian(allx).xreplace(to_cur))
+    return Linearisation(equilibrium=eq, kind="numeric" if numeric else "symbolic",
+                         source=source, eq_names=tuple(eq_names), jacobians=jac,
+                         matrix=characteristic_matrix(jac, LAM), determinant=det,
+                         factored=factored, factor=repeated_factor(factored), cur=cur,
+                         psyms=psyms, checks=checks, numeric=numeric, t0=t0)
 
-        Evaluated on the right-hand sides as written (not simplified), so that
-        ``r x (1 - x(t - tau)/K)`` at ``K = 0`` is refused even though its simplified
-        Jacobian is finite.
-        """
-        if self._defined is None:
-            return
-        F, J = self._defined
-        args = [np.float64(eq[v]) for v in self.model.variables] + [
-            np.float64(vals[p]) for p in self.model.parameters]
-        with np.errstate(all="ignore"):
-            try:
-                f = np.asarray(F(*args), complex).ravel()
-                jv = np.asarray(J(*args), complex).ravel()
-            except (ZeroDivisionError, ValueError, OverflowError, TypeError):
-                f = np.array([complex("nan")] * len(self.model.variables))
-                jv = np.array([])
-        eqs = ", ".join(f"{v} = {eq[v]:.6g}" for v in self.model.variables)
-        bad = [i for i, z in enumerate(f) if not np.isfinite(z)]
-        if bad:
-            raise ModelError(f"{self.model.source}: equations[{bad[0]}]: the right-hand side "
-                             f"is not defined at the equilibrium {eqs} for {_fmt(vals)} "
-                             f"(= {f[bad[0]]})")
-        if not np.all(np.isfinite(jv)):
-            raise ModelError(f"{self.model.source}: the right-hand side is not differentiable "
-                             f"at the equilibrium {eqs} for {_fmt(vals)} (a Jacobian entry is "
-                             f"not finite)")
-        scale = (1 + max(abs(a) for a in args[:len(f)])) * (1 + (np.max(np.abs(jv)) if jv.size
-                                                                  else 0.0))
-        res = float(np.max(np.abs(f)))
-        if not res <= 1e-8 * scale:
-            raise ModelError(f"{self.model.source}: equilibrium: {eqs} is not an equilibrium "
-                             f"at {_fmt(vals)} (max |F| = {res:.3g})")
 
-    def point(self, params=None, /, **kw) -> dict:
-        """Values for ``cf`` (a mapping): the parameters, and the numeric equilibrium if any.
+def characteristic(model, lin: Linearisation, defaults: dict):
+    """``(cf, cf_curves)``: ``det Delta`` as a :class:`CharacteristicFunction` with its
+    neutral roots proved (``defaults``: parameters and numeric equilibrium, the witness
+    point), and its repeated factor ``h`` (loci use ``h``; ``cf`` when there is none).
 
-        The equilibrium is checked first (:meth:`check_defined`)."""
-        vals = self.parameter_values(merge_params(params, kw))
-        eq = self.solve_equilibrium(vals)
-        self.check_defined(vals, eq)
-        if self._numeric is not None:
-            vals.update({n: eq[v] for n, v in zip(self.equilibrium_names, self.model.variables)})
-        return vals
+    Raises
+    ------
+    ModelError
+        If a neutral root is not a root.
+    """
+    params = tuple(model.parameters) + tuple(lin.eq_names)
+    det = lin.determinant
+    neutral = _neutral_roots(model, det, {sp.Symbol(k): v for k, v in defaults.items()})
+    try:
+        cf = CharacteristicFunction(det, params, neutral, name=model.name, defaults=defaults)
+    except ValueError as exc:
+        raise ModelError(f"characteristic function: {exc}") from None
+    if len(model.variables) >= PROGRESS_VARIABLES:
+        print(f"ddecont: {model.source}: derived in {time.perf_counter() - lin.t0:.1f} s",
+              file=sys.stderr, flush=True)
+    h, _ = lin.factor
+    if h is None:
+        return cf, cf
+    h = sp.expand(h)
+    nr = [neutral_root(h, r.value, r.reason) for r in neutral if prove_root(h, r.value)]
+    return cf, CharacteristicFunction(h, params, nr, name=f"{model.name} (factor)",
+                                      defaults=defaults)
 
-    def equilibrium_block(self) -> EquationBlock | None:
-        """The equilibrium equations ``F(x_eq; p) = 0`` as a residual block (numeric case),
-        for extending Hopf/fold defining systems; ``None`` when the equilibrium is symbolic."""
-        if self._numeric is None:
-            return None
-        F, J, _ = self._numeric
-        names, params = self.equilibrium_names, self.model.parameters
-        dFp = self._numeric_dp
 
-        def args(v):
-            return [float(v[n]) for n in names] + [float(v[p]) for p in params]
+def derive(model) -> ModelDerivation:
+    """Linearise ``model`` at its equilibrium and build its characteristic function
+    (uncached; :meth:`DDEModel.derive` caches model files).
 
-        def residual(v):
-            return np.asarray(F(*args(v)), float).ravel()
+    Raises
+    ------
+    ModelError
+        If a given equilibrium is not one, or a neutral root is not a root.
+    """
+    from .derivation_cache import model_derivation
 
-        def gradient(v):
-            a = args(v)
-            Jx = np.asarray(J(*a), float)
-            out = {n: Jx[:, j] for j, n in enumerate(names)}
-            for p in params:
-                out[p] = np.asarray(dFp[p](*a), float).ravel()
-            return out
-
-        return EquationBlock("equilibrium", len(names), residual, gradient,
-                             tuple(names) + tuple(params))
-
-    # ------------------------------------------------------------ output
-    def __repr__(self):
-        return (f"ModelDerivation({self.model.name!r}, equilibrium={self.equilibrium_kind} "
-                f"({self.equilibrium_source}), det = {self.determinant})")
-
-    def to_dict(self) -> dict:
-        n = self.matrix.shape[0]
-        return {"model": self.model.name, "variables": list(self.model.variables),
-                "parameters": dict(self.model.defaults),
-                "delays": [str(d) for d in self.model.delays],
-                "equilibrium": {k: str(v) for k, v in self.equilibrium.items()},
-                "equilibrium_kind": self.equilibrium_kind,
-                "equilibrium_source": self.equilibrium_source,
-                "jacobians": {str(k): [[str(A[i, j]) for j in range(n)] for i in range(n)]
-                              for k, A in self.jacobians.items()},
-                "characteristic_matrix": [[str(self.matrix[i, j]) for j in range(n)]
-                                          for i in range(n)],
-                "determinant": str(self.determinant),
-                "determinant_factored": str(getattr(self, "factored", self.determinant)),
-                "neutral_roots": [r.to_dict() for r in self.cf.neutral_roots]}
+    return model_derivation(model, None)
 
 
 def _vanishes(model, exprs) -> bool:
@@ -292,112 +197,6 @@ def _equilibrium(model, cur, eqs):
         if best is not None:
             return best, "solved", None
     return None, "solved", guess
-
-
-def derive(model) -> ModelDerivation:
-    """Linearise ``model`` at its equilibrium and build its characteristic function.
-
-    Raises
-    ------
-    ModelError
-        If a given equilibrium is not one, or a neutral root is not a root.
-    """
-    import time
-    n_vars = len(model.variables)
-    t0 = time.perf_counter()
-    if n_vars >= PROGRESS_VARIABLES:
-        print(f"ddecont: {model.source}: deriving the characteristic determinant of {n_vars} "
-              f"variables symbolically (this can take minutes)...", file=sys.stderr, flush=True)
-    cur, delayed, rhs = model.state_symbols()
-    to_cur = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
-    eqs = [r.xreplace(to_cur) for r in rhs]
-    psyms = [sp.Symbol(p) for p in model.parameters]
-    eq, source, guess = _equilibrium(model, cur, eqs)
-    numeric, eq_names, dFp = None, (), None
-    if eq is None:
-        taken = set(model.parameters) | set(model.variables)
-        eq_names = []
-        for v in model.variables:
-            n = f"{v}_eq"
-            while n in taken:
-                n += "_"
-            eq_names.append(n)
-        eq = {v: sp.Symbol(n) for v, n in zip(model.variables, eq_names)}
-        xs = [eq[v] for v in model.variables]
-        Fv = sp.Matrix([e.xreplace(dict(zip(cur, xs))) for e in eqs])
-        args = xs + psyms
-        numeric = (sp.lambdify(args, Fv, "numpy"), sp.lambdify(args, Fv.jacobian(xs), "numpy"),
-                   guess)
-        dFp = {p: sp.lambdify(args, sp.diff(Fv, s), "numpy")
-               for p, s in zip(model.parameters, psyms)}
-    sub = {c: eq[v] for c, v in zip(cur, model.variables)}
-    jac = delay_jacobians(rhs, cur, delayed, sub)
-    if numeric is None and source == "given" and all(v > 0 for v in model.defaults.values()):
-        pos = {sp.Symbol(p): sp.Symbol(p, positive=True) for p in model.parameters}
-        back = {v: k for k, v in pos.items()}
-        jac = {k: A.applyfunc(lambda e: _simplify(sp.powdenest(e.xreplace(pos), force=True)
-                                                  ).xreplace(back)) for k, A in jac.items()}
-    jac = {k: A.applyfunc(_simplify) for k, A in jac.items()}
-    matrix = characteristic_matrix(jac, LAM)
-    det, factored = characteristic_determinant(jac, LAM, _simplify)
-    params = tuple(model.parameters) + tuple(eq_names)
-    defaults = dict(model.defaults)
-    out = ModelDerivation(model, eq, "numeric" if numeric else "symbolic", source, eq_names,
-                          jac, matrix, det, None, numeric)
-    out._numeric_dp = dFp
-    out._defined = _defined_checks(rhs, cur, delayed, to_cur, psyms)
-    out.factored = factored
-    if numeric is not None:
-        try:
-            e0 = out.solve_equilibrium()
-            defaults.update({n: e0[v] for n, v in zip(eq_names, model.variables)})
-        except ModelError:
-            pass  # no equilibrium at the defaults: reported when a point is asked for
-    neutral = _neutral_roots(model, det, {sp.Symbol(k): v for k, v in defaults.items()})
-    try:
-        out.cf = CharacteristicFunction(det, params, neutral, name=model.name, defaults=defaults)
-    except ValueError as exc:
-        raise ModelError(f"characteristic function: {exc}") from None
-    # a repeated factor h**k (e.g. two identical planar components): loci use h
-    h, k = repeated_factor(factored)
-    if n_vars >= PROGRESS_VARIABLES:
-        print(f"ddecont: {model.source}: derived in {time.perf_counter() - t0:.1f} s",
-              file=sys.stderr, flush=True)
-    out.repeated = k
-    out.cf_curves = out.cf
-    if h is not None:
-        h = sp.expand(h)
-        nr = [neutral_root(h, r.value, r.reason) for r in neutral if prove_root(h, r.value)]
-        out.cf_curves = CharacteristicFunction(h, params, nr, name=f"{model.name} (factor)",
-                                               defaults=defaults)
-    return out
-
-
-def delay_matrices(d: ModelDerivation, vals: dict):
-    """Numeric linearisation ``(A_0, [tau_k], [A_k])`` at ``vals`` (as from :meth:`ModelDerivation.point`).
-
-    ``x'(t) = A_0 x(t) + sum_k A_k x(t - tau_k)``: the Jacobians ``d.jacobians``
-    and the delays evaluated (lambdified once per derivation, cached on ``d``).
-    """
-    fns = getattr(d, "_jacobian_fns", None)
-    if fns is None:
-        syms = [sp.Symbol(p) for p in d.cf.parameters]
-        fns = [(sp.lambdify(syms, k, "numpy") if k != 0 else None, sp.lambdify(syms, A, "numpy"))
-               for k, A in d.jacobians.items()]
-        d._jacobian_fns = fns
-    args = [vals[p] for p in d.cf.parameters]
-    A0 = None
-    delays, mats = [], []
-    for kfn, Afn in fns:
-        A = np.asarray(Afn(*args), dtype=complex)
-        if kfn is None:
-            A0 = A
-        else:
-            delays.append(float(kfn(*args)))
-            mats.append(A)
-    if A0 is None:
-        A0 = np.zeros_like(mats[0])
-    return A0, delays, mats
 
 
 def _clearly_nonzero(expr, point) -> bool:

@@ -46,11 +46,9 @@ from __future__ import annotations
 
 import threading
 
-import sympy as sp
-
 from .._validation import check_finite
-from .derivation import ModelDerivation, derive
-from .parse import ModelError, T, check_name, parse_expression, split_states
+from .linearization import ModelDerivation
+from .parse import ModelError, check_name, parse_expression, split_states
 
 __all__ = ["DDEModel", "ModelError", "ModelDerivation"]
 
@@ -77,6 +75,28 @@ def _load_toml(text: str, source: str) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ModelError(f"{source}: invalid TOML: {exc}") from None
+
+
+def _cache_on() -> bool:
+    import os
+    return not os.environ.get("DDECONT_NO_CACHE")
+
+
+def _constructor_args(data, source: str):
+    """``(args, kwargs)`` of :class:`DDEModel` from a parsed TOML table (keys checked)."""
+    if not isinstance(data, dict):
+        raise ModelError(f"{source}: expected a table")
+    unknown = sorted(set(data) - set(_KEYS))
+    if unknown:
+        raise ModelError(f"{source}: unknown key {unknown[0]!r} (expected one of "
+                         f"{', '.join(_KEYS)})")
+    for key in ("variables", "parameters", "equations"):
+        if key not in data:
+            raise ModelError(f"{source}: missing key {key!r}")
+    return ((data["variables"], data["equations"], data["parameters"], data.get("equilibrium")),
+            dict(neutral_roots=data.get("neutral_roots", ()),
+                 equilibrium_guess=data.get("equilibrium_guess"), name=data.get("name", ""),
+                 description=data.get("description", "")))
 
 
 class DDEModel:
@@ -120,40 +140,76 @@ class DDEModel:
     @classmethod
     def from_string(cls, text: str, source: str = "<string>") -> "DDEModel":
         """Build from the text of a TOML model file."""
-        return cls.from_dict(_load_toml(text, source), source)
+        return cls._from_text(text, source, None)
 
     @classmethod
     def from_toml(cls, path) -> "DDEModel":
-        """Build from a TOML model file."""
+        """Build from a TOML model file (the derivation is cached, keyed by its content)."""
         try:
             with open(path, encoding="utf-8") as fh:
                 text = fh.read()
         except OSError as exc:
             raise ModelError(f"{path}: cannot read the model file ({exc.strerror})") from None
-        model = cls.from_string(text, str(path))
-        if model.name == "model":
-            import os
-            model.name = os.path.splitext(os.path.basename(str(path)))[0]
+        import os
+        return cls._from_text(text, str(path), os.path.splitext(os.path.basename(str(path)))[0])
+
+    @classmethod
+    def _from_text(cls, text: str, source: str, default_name: str | None) -> "DDEModel":
+        """The model of a file's ``text``; named ``default_name`` when it gives no name.
+
+        With a derivation cached for this text (:mod:`.derivation_cache`) the model is
+        built from the record and its equations are parsed only when first needed."""
+        from .derivation_cache import lookup, source_key
+
+        key = source_key(text, default_name) if isinstance(text, str) else None
+        rec = lookup(key) if key is not None and _cache_on() else None
+        if rec is not None:
+            model = cls.__new__(cls)
+            model._from_record(rec, text, source)
+        else:
+            model = cls.from_dict(_load_toml(text, source), source)
+            if model.name == "model" and default_name:
+                model.name = default_name
+        model._cache = (key, rec)
         return model
+
+    def _from_record(self, rec: dict, text: str, source: str) -> None:
+        m = rec["model"]
+        self.source = str(source)
+        self.variables, self.parameters = tuple(m["variables"]), tuple(m["parameters"])
+        self.defaults = {p: m["defaults"][p] for p in self.parameters}
+        self.name, self.description = m["name"], m["description"]
+        self._pending = text
+
+    _LAZY = frozenset({"equations", "delays", "equilibrium_given", "equilibrium_guess",
+                       "_funcs", "_psyms", "_neutral_input"})
+
+    def __getattr__(self, attr):
+        # a model read from the cache parses its equations (sympy) on first need
+        pending = self.__dict__.get("_pending")
+        if attr not in DDEModel._LAZY or pending is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {attr!r}")
+        del self.__dict__["_pending"]
+        name = self.name
+        args, kw = _constructor_args(_load_toml(pending, self.source), self.source)
+        try:
+            self._build(*args, kw["neutral_roots"], kw["equilibrium_guess"], kw["name"],
+                        kw["description"])
+        except ModelError as exc:
+            raise ModelError(f"{self.source}: {exc}") from None
+        self.name = name
+        return getattr(self, attr)
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "model") -> "DDEModel":
         """Build from a parsed TOML table."""
-        unknown = sorted(set(data) - set(_KEYS))
-        if unknown:
-            raise ModelError(f"{source}: unknown key {unknown[0]!r} (expected one of "
-                             f"{', '.join(_KEYS)})")
-        for key in ("variables", "parameters", "equations"):
-            if key not in data:
-                raise ModelError(f"{source}: missing key {key!r}")
-        return cls(data["variables"], data["equations"], data["parameters"],
-                   data.get("equilibrium"), neutral_roots=data.get("neutral_roots", ()),
-                   equilibrium_guess=data.get("equilibrium_guess"),
-                   name=data.get("name", ""), description=data.get("description", ""),
-                   source=source)
+        args, kw = _constructor_args(data, source)
+        return cls(*args, **kw, source=source)
 
     def _build(self, variables, equations, parameters, equilibrium, neutral_roots, guess,
                name, description):
+        import sympy as sp
+
         if isinstance(variables, str) or not isinstance(variables, (list, tuple)) or not variables:
             raise ModelError("variables: expected a non-empty list of names")
         self.variables = tuple(check_name(v if isinstance(v, str) else getattr(v, "__name__", v),
@@ -206,6 +262,8 @@ class DDEModel:
 
     def _normalise(self, expr):
         """Map symbols and functions of a user sympy expression onto the model's, by name."""
+        from .parse import T
+
         rep = {s: (T if s.name == "t" else self._psyms.get(s.name, s)) for s in expr.free_symbols}
         expr = expr.xreplace(rep)
         from sympy.core.function import AppliedUndef
@@ -213,6 +271,8 @@ class DDEModel:
                             lambda e: self._funcs[e.func.__name__](*e.args))
 
     def _equilibrium_input(self, equilibrium, guess):
+        import sympy as sp
+
         self.equilibrium_given = None
         if equilibrium is not None:
             self.equilibrium_given = self._state_table(equilibrium, "equilibrium", full=True)
@@ -239,6 +299,10 @@ class DDEModel:
     def state_symbols(self):
         """``(current, delayed, rhs)``: symbols for ``x(t)``, ``{d: symbols of x(t - d)}``
         and the right-hand sides written in them."""
+        import sympy as sp
+
+        from .parse import T
+
         cur = [sp.Symbol(f"{v}__now") for v in self.variables]
         delayed = {d: [sp.Symbol(f"{v}__lag{k}") for v in self.variables]
                    for k, d in enumerate(self.delays)}
@@ -262,6 +326,8 @@ class DDEModel:
     def closed_form_equilibria(self, timeout: float = SOLVE_TIMEOUT):
         """Real closed-form solutions of ``F(x*, ..., x*) = 0`` by sympy (``None`` if none
         in ``timeout`` seconds)."""
+        import sympy as sp
+
         cur, delayed, rhs = self.state_symbols()
         eqs = [r.xreplace({s: c for syms in delayed.values() for s, c in zip(syms, cur)})
                for r in rhs]
@@ -305,8 +371,11 @@ class DDEModel:
     def derive(self) -> ModelDerivation:
         """Linearise, form ``Delta(lam)`` and its determinant: see :func:`derivation.derive`."""
         if getattr(self, "_derivation", None) is None:
+            from .derivation_cache import model_derivation
+
+            key, rec = getattr(self, "_cache", (None, None))
             try:
-                self._derivation = derive(self)
+                self._derivation = model_derivation(self, key, rec)
             except ModelError as exc:
                 raise ModelError(f"{self.source}: {exc}") from None
         return self._derivation

@@ -17,21 +17,40 @@ from __future__ import annotations
 import keyword
 import math
 import re
-
-import sympy as sp
-from sympy.core.function import AppliedUndef
+from functools import lru_cache
+from typing import TYPE_CHECKING
 
 from ..errors import DdecontError
-from ..symbolic.grammar import ExpressionError, parse_expression_safe, reserved_names
+
+if TYPE_CHECKING:  # sympy is imported where used: a model read from the cache needs none
+    import sympy as sp
 
 __all__ = ["ModelError", "T", "parse_expression", "check_name", "split_states"]
 
-#: The time symbol of model equations.
-T = sp.Symbol("t")
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
-#: Names a variable or parameter may not take: the time ``t``, the characteristic
-#: variable ``lam``, ``omega``, ``oo``, and every function and constant of the grammar.
-_RESERVED = {"t", "lam", "oo", "omega"} | reserved_names()
+
+
+def __getattr__(name):
+    #: ``T``: the time symbol ``t`` of model equations (created on first access).
+    if name == "T":
+        return _time_symbol()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+@lru_cache(maxsize=None)
+def _time_symbol():
+    import sympy as sp
+
+    return sp.Symbol("t")
+
+
+@lru_cache(maxsize=None)
+def _reserved() -> frozenset:
+    """Names a variable or parameter may not take: the time ``t``, the characteristic
+    variable ``lam``, ``omega``, ``oo``, and every function and constant of the grammar."""
+    from ..symbolic.grammar import reserved_names
+
+    return frozenset({"t", "lam", "oo", "omega"} | reserved_names())
 
 
 class ModelError(DdecontError, ValueError):
@@ -45,7 +64,9 @@ def check_name(name, where: str) -> str:
     if keyword.iskeyword(name):
         raise ModelError(f"{where}: the name {name!r} is reserved (a Python keyword, which "
                          f"cannot appear in an expression); rename it")
-    if name in _RESERVED:
+    if name in _reserved():
+        from ..symbolic.grammar import reserved_names
+
         what = ("a function" if name in reserved_names() - {"pi", "E", "I"} else
                 "a constant" if name in {"pi", "E", "I", "oo"} else "a reserved symbol")
         raise ModelError(f"{where}: the name {name!r} is reserved ({what} of model "
@@ -69,6 +90,12 @@ def parse_expression(text, where: str, variables: dict, parameters: dict,
     allow_states : bool
         Whether variables may occur (not in delays or equilibrium values).
     """
+    import sympy as sp
+    from sympy.core.function import AppliedUndef
+
+    from ..symbolic.grammar import ExpressionError, parse_expression_safe
+
+    T = _time_symbol()
     if isinstance(text, bool):
         raise ModelError(f"{where}: expected an expression, got {text!r}")
     if isinstance(text, (int, float)):
@@ -111,6 +138,10 @@ def split_states(expr: sp.Expr, where: str, variables: dict, defaults: dict):
     Returns the set of delays ``d`` (sympy expressions in the parameters,
     positive at ``defaults``) of the applications ``x(t - d)`` in ``expr``.
     """
+    import sympy as sp
+    from sympy.core.function import AppliedUndef
+
+    T = _time_symbol()
     delays = set()
     for f in expr.atoms(AppliedUndef):
         name = f.func.__name__

@@ -54,14 +54,12 @@ _SOURCES = ("derivation.py", "conditions.py", "characteristic.py", "finite_n.py"
 @lru_cache(maxsize=None)
 def source_key() -> str:
     """Hash of the derivation's sources (this folder's, ``symbolic/``, the core) and sympy's version."""
-    from importlib.metadata import version
-
     here = Path(__file__).parent
     core = here.parent.parent
     paths = [here / n for n in _SOURCES] + sorted((core / "symbolic").glob("*.py")) + \
         [core / n for n in ("characteristic.py", "characteristic_cache.py", "_compiled.py",
                             "_cache.py")]
-    return _cache.source_hash(paths, "sympy " + version("sympy"))
+    return _cache.source_hash(paths, "sympy " + _cache.sympy_version())
 
 
 def _derive(state: str, family: str) -> dict:
