@@ -13,7 +13,10 @@ with :mod:`ast` and accepted only if every node is on a whitelist:
   ``return <expr>``;
 * an expression is a number (int, float, complex), a name (an argument, an
   earlier local, or one of :data:`CONSTANTS`), ``+ - * / **`` and unary ``+ -``
-  (an exponent must be a numeric constant of modulus at most 1024),
+  (an exponent must be a numeric constant of modulus at most 1024; with
+  ``argument_exponents`` it may also be an expression that depends on an
+  argument, for callers whose arguments are always floats, complex numbers
+  or arrays: then no exponent can make Python compute a huge integer),
   or a call ``f(<expr>, ...)`` of a function in :data:`FUNCTIONS` (bound here
   to numpy) with positional arguments only.
 
@@ -84,7 +87,11 @@ def _check_exponent(node, where: str) -> None:
         raise GeneratedCodeError(f"{where}: exponent larger than {MAX_EXPONENT}")
 
 
-def _check_expr(node, names: frozenset, funcs, where: str) -> None:
+def _depends_on(node, tainted) -> bool:
+    return any(isinstance(n, ast.Name) and n.id in tainted for n in ast.walk(node))
+
+
+def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) -> None:
     stack = [node]
     while stack:
         n = stack.pop()
@@ -98,8 +105,11 @@ def _check_expr(node, names: frozenset, funcs, where: str) -> None:
             if not isinstance(n.op, _BINOPS):
                 raise GeneratedCodeError(f"{where}: operator {type(n.op).__name__} not allowed")
             if isinstance(n.op, ast.Pow):
-                _check_exponent(n.right, where)
-                stack.append(n.left)
+                if _depends_on(n.right, tainted):
+                    stack.extend((n.left, n.right))
+                else:
+                    _check_exponent(n.right, where)
+                    stack.append(n.left)
             else:
                 stack.extend((n.left, n.right))
         elif isinstance(n, ast.UnaryOp):
@@ -116,7 +126,7 @@ def _check_expr(node, names: frozenset, funcs, where: str) -> None:
             raise GeneratedCodeError(f"{where}: {type(n).__name__} not allowed")
 
 
-def _check_function(fn, nargs: int) -> None:
+def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
     where = f"function {fn.name!r}"
     a = fn.args
     if (fn.decorator_list or fn.returns is not None or a.vararg or a.kwarg or a.kwonlyargs
@@ -129,6 +139,7 @@ def _check_function(fn, nargs: int) -> None:
     if len(set(args)) != len(args) or set(args) & (set(FUNCTIONS) | set(CONSTANTS)):
         raise GeneratedCodeError(f"{where}: bad argument names {args}")
     names = set(args) | set(CONSTANTS)
+    tainted = set(args) if argument_exponents else set()  # values derived from an argument
     body = fn.body
     if not body or not isinstance(body[-1], ast.Return) or body[-1].value is None:
         raise GeneratedCodeError(f"{where}: must end with 'return <expression>'")
@@ -139,12 +150,17 @@ def _check_function(fn, nargs: int) -> None:
         tgt = st.targets[0].id
         if tgt in FUNCTIONS or tgt in CONSTANTS or tgt.startswith("__"):
             raise GeneratedCodeError(f"{where}: assignment to {tgt!r} not allowed")
-        _check_expr(st.value, frozenset(names), FUNCTIONS, where)
+        _check_expr(st.value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
         names.add(tgt)
-    _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where)
+        if _depends_on(st.value, tainted):
+            tainted.add(tgt)
+        else:
+            tainted.discard(tgt)
+    _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
 
 
-def load_numpy_functions(source: str, expected: Mapping[str, int]) -> dict[str, Callable]:
+def load_numpy_functions(source: str, expected: Mapping[str, int], *,
+                         argument_exponents: bool = False) -> dict[str, Callable]:
     """Validate generated numpy ``source`` and return its functions.
 
     Parameters
@@ -154,6 +170,9 @@ def load_numpy_functions(source: str, expected: Mapping[str, int]) -> dict[str, 
     expected : mapping
         ``{function name: number of arguments}``; the module must define
         exactly these.
+    argument_exponents : bool
+        Accept exponents that depend on an argument (``x**n``); only for
+        callers that pass floats, complex numbers or arrays.
 
     Raises
     ------
@@ -167,7 +186,7 @@ def load_numpy_functions(source: str, expected: Mapping[str, int]) -> dict[str, 
             raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
         if node.name not in expected or node.name in seen:
             raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
-        _check_function(node, expected[node.name])
+        _check_function(node, expected[node.name], argument_exponents)
         seen[node.name] = node
     missing = set(expected) - set(seen)
     if missing:

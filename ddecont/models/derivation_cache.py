@@ -189,7 +189,9 @@ def _functions(rec: dict, table: dict | None):
     """``(functions, validated)``: the record's code through the whitelist, or (cold path
     only, ``table`` given) the same expressions lambdified where the code is refused."""
     try:
-        return load_numpy_functions(rec["code"], expected_functions(rec)), True
+        # every argument is a float (ModelDerivation converts): x**n may be generated
+        return load_numpy_functions(rec["code"], expected_functions(rec),
+                                    argument_exponents=True), True
     except GeneratedCodeError:
         if table is None:
             raise
@@ -239,6 +241,7 @@ def model_derivation(model, key: str | None, rec: dict | None = None) -> ModelDe
             d = ModelDerivation(model, rec, _functions(rec, None)[0], lin)
         except GeneratedCodeError as exc:
             _cache.discard(RECORD, key, str(exc))
+            model.parse()  # names and defaults from the file, not from the refused record
     if d is None:
         rec, table = model_record(model, lin())
         fns, valid = _functions(rec, table)

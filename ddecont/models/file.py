@@ -165,7 +165,7 @@ class DDEModel:
         rec = lookup(key) if key is not None and _cache_on() else None
         if rec is not None:
             model = cls.__new__(cls)
-            model._from_record(rec, text, source)
+            model._from_record(rec, text, source, default_name)
         else:
             model = cls.from_dict(_load_toml(text, source), source)
             if model.name == "model" and default_name:
@@ -173,32 +173,38 @@ class DDEModel:
         model._cache = (key, rec)
         return model
 
-    def _from_record(self, rec: dict, text: str, source: str) -> None:
+    def _from_record(self, rec: dict, text: str, source: str, default_name) -> None:
         m = rec["model"]
         self.source = str(source)
         self.variables, self.parameters = tuple(m["variables"]), tuple(m["parameters"])
         self.defaults = {p: m["defaults"][p] for p in self.parameters}
         self.name, self.description = m["name"], m["description"]
-        self._pending = text
+        self._pending = (text, default_name)
 
     _LAZY = frozenset({"equations", "delays", "equilibrium_given", "equilibrium_guess",
                        "_funcs", "_psyms", "_neutral_input"})
 
     def __getattr__(self, attr):
-        # a model read from the cache parses its equations (sympy) on first need
-        pending = self.__dict__.get("_pending")
-        if attr not in DDEModel._LAZY or pending is None:
+        # a model read from the cache parses its file (sympy) on first need
+        if attr not in DDEModel._LAZY or self.__dict__.get("_pending") is None:
             raise AttributeError(f"{type(self).__name__!r} object has no attribute {attr!r}")
-        del self.__dict__["_pending"]
-        name = self.name
-        args, kw = _constructor_args(_load_toml(pending, self.source), self.source)
+        self.parse()
+        return getattr(self, attr)
+
+    def parse(self) -> None:
+        """Parse the file of a model read from the cache (done on first need; a no-op
+        for a model built otherwise)."""
+        pending = self.__dict__.pop("_pending", None)
+        if pending is None:
+            return
+        text, default_name = pending
+        args, kw = _constructor_args(_load_toml(text, self.source), self.source)
         try:
-            self._build(*args, kw["neutral_roots"], kw["equilibrium_guess"], kw["name"],
-                        kw["description"])
+            self._build(*args, *kw.values())
         except ModelError as exc:
             raise ModelError(f"{self.source}: {exc}") from None
-        self.name = name
-        return getattr(self, attr)
+        if self.name == "model" and default_name:
+            self.name = default_name
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "model") -> "DDEModel":

@@ -294,7 +294,7 @@ def delay_matrices(d: ModelDerivation, vals: dict):
     ``x'(t) = A_0 x(t) + sum_k A_k x(t - tau_k)``: the Jacobians ``d.jacobians``
     and their delays, evaluated by the derivation's generated functions.
     """
-    args = [vals[p] for p in d.cf.parameters]
+    args = [float(vals[p]) for p in d.cf.parameters]
     n = len(d.model.variables)
     A0, delays, mats = None, [], []
     for j, delayed in enumerate(d._rec["jacobians"]):
