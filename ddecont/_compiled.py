@@ -34,6 +34,8 @@ grammar parser :func:`ddecont.symbolic.grammar.parse_expression_safe`.
 from __future__ import annotations
 
 import ast
+import gc
+from contextlib import contextmanager
 from typing import Callable, Mapping
 
 import numpy as np
@@ -105,7 +107,7 @@ def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) 
             if not isinstance(n.op, _BINOPS):
                 raise GeneratedCodeError(f"{where}: operator {type(n.op).__name__} not allowed")
             if isinstance(n.op, ast.Pow):
-                if _depends_on(n.right, tainted):
+                if tainted and _depends_on(n.right, tainted):
                     stack.extend((n.left, n.right))
                 else:
                     _check_exponent(n.right, where)
@@ -152,7 +154,7 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
             raise GeneratedCodeError(f"{where}: assignment to {tgt!r} not allowed")
         _check_expr(st.value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
         names.add(tgt)
-        if _depends_on(st.value, tainted):
+        if tainted and _depends_on(st.value, tainted):
             tainted.add(tgt)
         else:
             tainted.discard(tgt)
@@ -179,21 +181,37 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
     GeneratedCodeError
         If the source is not of the accepted form (nothing is executed then).
     """
-    tree = _parse(source, "exec", MAX_SOURCE, "generated code")
-    seen = {}
-    for node in tree.body:
-        if not isinstance(node, ast.FunctionDef):
-            raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
-        if node.name not in expected or node.name in seen:
-            raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
-        _check_function(node, expected[node.name], argument_exponents)
-        seen[node.name] = node
-    missing = set(expected) - set(seen)
-    if missing:
-        raise GeneratedCodeError(f"generated code lacks functions {sorted(missing)}")
+    with _no_gc():  # building many AST nodes: the cyclic collector would only slow it down
+        tree = _parse(source, "exec", MAX_SOURCE, "generated code")
+        seen = {}
+        for node in tree.body:
+            if not isinstance(node, ast.FunctionDef):
+                raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
+            if node.name not in expected or node.name in seen:
+                raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
+            _check_function(node, expected[node.name], argument_exponents)
+            seen[node.name] = node
+        missing = set(expected) - set(seen)
+        if missing:
+            raise GeneratedCodeError(f"generated code lacks functions {sorted(missing)}")
+        del tree, seen
+        # the validated text itself is compiled (parsing is deterministic: the same tree),
+        # which is faster than compiling the Python-level tree back
+        code = compile(source, "<ddecont generated>", "exec", dont_inherit=True)
     namespace = {"__builtins__": {}, **FUNCTIONS, **CONSTANTS}
-    exec(compile(tree, "<ddecont generated>", "exec"), namespace)  # validated above
+    exec(code, namespace)  # validated above
     return {name: namespace[name] for name in expected}
+
+
+@contextmanager
+def _no_gc():
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def _parse(text, mode: str, max_length: int, what: str):
@@ -217,6 +235,7 @@ def check_expression_text(text: str, symbols, *, max_length: int = 2_000_000) ->
     ------
     GeneratedCodeError
     """
-    tree = _parse(text, "eval", max_length, "expression")
-    _check_expr(tree.body, frozenset(symbols) | SYMPY_CONSTANTS, SYMPY_FUNCTIONS,
-                f"expression {text[:40]!r}")
+    with _no_gc():
+        tree = _parse(text, "eval", max_length, "expression")
+        _check_expr(tree.body, frozenset(symbols) | SYMPY_CONSTANTS, SYMPY_FUNCTIONS,
+                    f"expression {text[:40]!r}")
