@@ -1,14 +1,28 @@
 """Latency of whole ``ddecont`` commands (issue 13's table): each run as a fresh process.
 
-Run:  python benchmarks/bench_latency.py [--repeats 5] [--only version,help,ring,rotating,diagram]
-                                        [--entry module|script|both]
+Run:  python benchmarks/bench_latency.py [--repeats 5] [--only version,help,ring,rotating,...]
+                                        [--entry module|script|both] [--keep-env-bytecode]
 
 For each command prints the minimum and the median wall time over ``--repeats`` runs (a first,
 unmeasured run warms the derivation cache and the file-system cache).  ``module`` runs
 ``python -m ddecont``; ``script`` runs the ``ddecont`` console script next to this Python (both
 count for the issue: the script also goes through ``ddecont.cli:main``).  The tree this file
 lives in is put first on ``PYTHONPATH`` so that the checkout is measured, not an installed copy.
-Also prints ``python -c pass`` (the interpreter's own start-up) for reference.
+Also prints ``python -c pass`` (the interpreter's own start-up) for reference, and
+``uptime``'s load averages before and after (the machine is shared: compare figures taken at
+similar load only).
+
+``model-*`` rows are ``ddecont stability --model FILE --json`` for the shipped model files
+(one, two and four variables): warm, they run from the content-keyed derivation cache
+(:mod:`ddecont.models.derivation_cache`); ``model-cold`` runs the two-delay model with
+``DDECONT_NO_CACHE=1`` (the whole symbolic derivation, every time) for comparison.  There
+is no "wanted" figure for them in issue 13 beyond "faster than the reference tool"; the
+column shows the swarm's single-point aim.
+
+Byte-code: ``PYTHONDONTWRITEBYTECODE`` is removed from the commands' environment (so the
+warm-up run writes ``__pycache__`` as an installed package has it) unless
+``--keep-env-bytecode`` is given; with it set and no ``__pycache__``, every run compiles
+ddecont's sources again (about 0.05-0.1 s more).
 """
 
 from __future__ import annotations
@@ -30,8 +44,17 @@ COMMANDS = {
     "ring": ["stability", "--state", "ring", "--a", "3.243", "--tau", "1.6", "--json"],
     "rotating": ["stability", "--state", "rotating", "--a", "3.5", "--tau", "1.059", "--json"],
     "diagram": ["diagram", "--out", "{tmp}", "--no-progress"],
+    "model-hutchinson": ["stability", "--model", "{models}/hutchinson.toml", "--json"],
+    "model-two-delays": ["stability", "--model", "{models}/two_delays.toml", "--json"],
+    "model-meanfield": ["stability", "--model", "{models}/swarm_meanfield.toml", "--json"],
+    "model-cold": ["stability", "--model", "{models}/two_delays.toml", "--json"],
 }
-WANTED = {"version": 0.15, "help": 0.15, "ring": 0.3, "rotating": 0.3, "diagram": 5.0}
+WANTED = {"version": 0.15, "help": 0.15, "ring": 0.3, "rotating": 0.3, "diagram": 5.0,
+          "model-hutchinson": 0.3, "model-two-delays": 0.3, "model-meanfield": 0.3,
+          "model-cold": 0.3}
+#: Extra environment of a command.
+ENV = {"model-cold": {"DDECONT_NO_CACHE": "1"}}
+MODELS = os.path.join(ROOT, "examples", "models")
 
 
 def _entries(which):
@@ -64,8 +87,13 @@ def main(argv=None) -> int:
     ap.add_argument("--only", default=",".join(COMMANDS),
                     help="comma-separated subset of " + ", ".join(COMMANDS))
     ap.add_argument("--entry", choices=["module", "script", "both"], default="both")
+    ap.add_argument("--keep-env-bytecode", action="store_true",
+                    help="keep PYTHONDONTWRITEBYTECODE if set (see the module docstring)")
     args = ap.parse_args(argv)
     env = dict(os.environ, PYTHONPATH=ROOT + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    if not args.keep_env_bytecode:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
+    print(f"load before: {_load()}")
     names = [n for n in args.only.split(",") if n]
     bad = [n for n in names if n not in COMMANDS]
     if bad:
@@ -77,14 +105,27 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for label, entry in _entries(args.entry):
             for name in names:
-                cmd = entry + [a.replace("{tmp}", os.path.join(tmp, "diagram"))
-                               for a in COMMANDS[name]]
-                _time(cmd, env)  # warm-up (derivation cache, page cache)
-                ts = [_time(cmd, env) for _ in range(args.repeats)]
-                shown = f"{label} {' '.join(COMMANDS[name])}".replace("{tmp}", "TMP")
+                cmd = entry + [a.replace("{tmp}", os.path.join(tmp, "diagram")).replace(
+                    "{models}", MODELS) for a in COMMANDS[name]]
+                cenv = dict(env, **ENV.get(name, {}))
+                _time(cmd, cenv)  # warm-up (derivation cache, page cache)
+                ts = [_time(cmd, cenv) for _ in range(args.repeats)]
+                shown = f"{label} {' '.join(COMMANDS[name])}".replace("{tmp}", "TMP").replace(
+                    "{models}/", "").replace("stability --model", "stability -m")
+                shown += " (no cache)" if name in ENV else ""
                 print(f"{shown[:58]:<58} {min(ts):>7.3f} {statistics.median(ts):>9.3f} "
                       f"{'< %g' % WANTED[name]:>7}", flush=True)
+    print(f"load after: {_load()}")
     return 0
+
+
+def _load() -> str:
+    """``os.getloadavg()`` (1, 5, 15 minutes) and the number of CPUs."""
+    try:
+        one, five, fifteen = os.getloadavg()
+    except OSError:
+        return "unknown"
+    return f"{one:.2f} {five:.2f} {fifteen:.2f} (1/5/15 min) on {os.cpu_count()} CPUs"
 
 
 if __name__ == "__main__":

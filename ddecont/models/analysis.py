@@ -23,8 +23,6 @@ from .._result import JsonResult
 from ..bifurcation import fold_system, hopf_system
 from ..bifurcation.blocks import EquationBlock, cf_values
 from ..bifurcation.systems import DefiningSystem
-from ..characteristic import merge_params
-from ..roots import count_unstable
 from .parse import ModelError
 from .stability import ModelStability, stability  # noqa: F401 (the one-point analysis lives there)
 

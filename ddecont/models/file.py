@@ -77,11 +77,6 @@ def _load_toml(text: str, source: str) -> dict:
         raise ModelError(f"{source}: invalid TOML: {exc}") from None
 
 
-def _cache_on() -> bool:
-    import os
-    return not os.environ.get("DDECONT_NO_CACHE")
-
-
 def _constructor_args(data, source: str):
     """``(args, kwargs)`` of :class:`DDEModel` from a parsed TOML table (keys checked)."""
     if not isinstance(data, dict):
@@ -161,25 +156,20 @@ class DDEModel:
         built from the record and its equations are parsed only when first needed."""
         from .derivation_cache import lookup, source_key
 
-        key = source_key(text, default_name) if isinstance(text, str) else None
-        rec = lookup(key) if key is not None and _cache_on() else None
+        key = source_key(text, default_name)
+        rec = lookup(key)
         if rec is not None:
-            model = cls.__new__(cls)
-            model._from_record(rec, text, source, default_name)
+            model, m = cls.__new__(cls), rec["model"]
+            model.source, model._pending = str(source), (text, default_name)
+            model.variables, model.parameters = tuple(m["variables"]), tuple(m["parameters"])
+            model.defaults = {p: m["defaults"][p] for p in model.parameters}
+            model.name, model.description = m["name"], m["description"]
         else:
             model = cls.from_dict(_load_toml(text, source), source)
             if model.name == "model" and default_name:
                 model.name = default_name
         model._cache = (key, rec)
         return model
-
-    def _from_record(self, rec: dict, text: str, source: str, default_name) -> None:
-        m = rec["model"]
-        self.source = str(source)
-        self.variables, self.parameters = tuple(m["variables"]), tuple(m["parameters"])
-        self.defaults = {p: m["defaults"][p] for p in self.parameters}
-        self.name, self.description = m["name"], m["description"]
-        self._pending = (text, default_name)
 
     _LAZY = frozenset({"equations", "delays", "equilibrium_given", "equilibrium_guess",
                        "_funcs", "_psyms", "_neutral_input"})
