@@ -54,7 +54,8 @@ def _function_table(cf: CharacteristicFunction):
         table[f"poly_{j}"] = (syms, c, False)
     try:
         lead, delayed, delays = cf.bound_expressions
-    except ValueError as exc:
+    except (ValueError, sp.PolynomialError) as exc:
+        # the bound is not available (the same error is raised where it is asked for)
         return table, {"error": str(exc)}, poly
     for j, c in enumerate(lead):
         table[f"lead_{j}"] = (syms, c)
