@@ -192,9 +192,16 @@ def load(name: str, source: str):
     return rec["payload"]
 
 
-def discard(name: str, source: str, problem: str) -> None:
-    """Warn that entry ``name`` was rejected by its reader (``problem``); the caller re-derives."""
-    warn(entry_path(name, source) or name, f"entry rejected ({problem}); discarded, re-deriving")
+def discard(name: str, source: str, problem: str, remove: bool = False) -> None:
+    """Warn that entry ``name`` was rejected by its reader (``problem``); the caller re-derives
+    (``remove``: the entry is also deleted, for a caller that does not rewrite it now)."""
+    path = entry_path(name, source)
+    warn(path or name, f"entry rejected ({problem}); discarded, re-deriving")
+    if remove and path is not None:
+        try:
+            os.unlink(path)
+        except OSError:
+            pass
 
 
 def store(name: str, source: str, payload) -> None:

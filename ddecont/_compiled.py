@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import ast
 import gc
+import re
 from contextlib import contextmanager
 from typing import Callable, Mapping
 
@@ -161,8 +162,30 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
     _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
 
 
+class LazyFunction:
+    """One generated function whose validation and compilation wait for :meth:`load`.
+
+    ``load()`` returns the function, or raises :class:`GeneratedCodeError` (nothing
+    of a refused text is executed)."""
+
+    def __init__(self, source: str, name: str, nargs: int, argument_exponents: bool):
+        self._source, self.name, self._nargs = source, name, nargs
+        self._argument_exponents, self._fn = argument_exponents, None
+
+    def load(self) -> Callable:
+        if self._fn is None:
+            self._fn = load_numpy_functions(self._source, {self.name: self._nargs},
+                                            argument_exponents=self._argument_exponents
+                                            )[self.name]
+        return self._fn
+
+
+_DEF = re.compile(r"(?m)^(?=def )")
+_DEF_NAME = re.compile(r"def ([A-Za-z_][A-Za-z0-9_]*)\(")
+
+
 def load_numpy_functions(source: str, expected: Mapping[str, int], *,
-                         argument_exponents: bool = False) -> dict[str, Callable]:
+                         argument_exponents: bool = False, lazy=()) -> dict[str, Callable]:
     """Validate generated numpy ``source`` and return its functions.
 
     Parameters
@@ -175,12 +198,34 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
     argument_exponents : bool
         Accept exponents that depend on an argument (``x**n``); only for
         callers that pass floats, complex numbers or arrays.
+    lazy : collection of str
+        Names returned as :class:`LazyFunction` (validated and compiled on
+        first :meth:`~LazyFunction.load`): the module is cut at its top-level
+        ``def`` lines, and each piece is checked on its own when loaded.
 
     Raises
     ------
     GeneratedCodeError
         If the source is not of the accepted form (nothing is executed then).
     """
+    lazy = set(lazy) & set(expected)
+    if lazy:
+        if not isinstance(source, str) or len(source) > MAX_SOURCE:
+            raise GeneratedCodeError("generated code is not a string of acceptable size")
+        pieces, late = [], {}
+        for piece in _DEF.split(source):
+            m = _DEF_NAME.match(piece)
+            if m and m.group(1) in lazy and m.group(1) not in late:
+                late[m.group(1)] = LazyFunction(piece, m.group(1), expected[m.group(1)],
+                                                argument_exponents)
+            else:
+                pieces.append(piece)  # checked below with the eager functions
+        if set(late) != lazy:
+            raise GeneratedCodeError(f"generated code lacks functions {sorted(lazy - set(late))}")
+        out = load_numpy_functions("".join(pieces), {k: v for k, v in expected.items()
+                                                      if k not in lazy},
+                                   argument_exponents=argument_exponents)
+        return {**out, **late}
     with _no_gc():  # building many AST nodes: the cyclic collector would only slow it down
         tree = _parse(source, "exec", MAX_SOURCE, "generated code")
         seen = {}

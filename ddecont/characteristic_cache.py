@@ -25,7 +25,8 @@ from functools import cached_property
 from typing import Callable
 
 from . import _cache
-from ._compiled import GeneratedCodeError, check_expression_text, load_numpy_functions
+from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
+                        load_numpy_functions)
 from .characteristic import CharacteristicFunction, NeutralRoot, _lam_symbol
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
@@ -145,7 +146,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     """
 
     def __init__(self, rec: dict, functions: dict, *, symbolic: CharacteristicFunction | None = None,
-                 shift: Callable | None = None):
+                 shift: Callable | None = None, entry: tuple | None = None):
         # the dataclass __init__ is bypassed on purpose: no sympy work here
         self.parameters = tuple(rec["parameters"])
         self.name = rec["name"]
@@ -153,11 +154,11 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         self.real_coefficients = rec["real_coefficients"]
         self._record = rec
         self._shift = shift
+        self._entry = entry  # (name, source) of the cache entry, if any
         fn = functions
         d = self.__dict__
         d["_f"], d["_df"], d["_d2f"] = fn["f"], fn["dlam"], fn["d2lam"]
-        d["_dp"] = {p: fn[f"dp_{i}"] for i, p in enumerate(self.parameters)}
-        d["_dlam_dp"] = {p: fn[f"dlam_dp_{i}"] for i, p in enumerate(self.parameters)}
+        self._functions = fn  # the parameter derivatives are loaded on first use
         d["_neutral_num"] = [(fn[f"neutral_{i}"], n["multiplicity"])
                              for i, n in enumerate(rec["neutral"])]
         b = rec["bound"]
@@ -171,6 +172,27 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
             d["_poly_coeffs"] = [fn[f"poly_{j}"] for j in range(rec["polynomial"])]
         if symbolic is not None:
             d["_symbolic"] = symbolic
+
+    # ----------------------------------------------------------- lazy parameter derivatives
+    def _derivatives(self, prefix: str, attr: str) -> dict:
+        """``{parameter: function}`` of ``prefix_i`` (validated and compiled now); a piece
+        the whitelist refuses is reported once, its entry dropped, and the sympy-backed
+        function's numerics are used instead."""
+        try:
+            return {p: _loaded(self._functions[f"{prefix}_{i}"])
+                    for i, p in enumerate(self.parameters)}
+        except GeneratedCodeError as exc:
+            if self._entry is not None:
+                _cache.discard(*self._entry, str(exc), remove=True)
+            return getattr(self._symbolic, attr)
+
+    @cached_property
+    def _dp(self) -> dict:
+        return self._derivatives("dp", "_dp")
+
+    @cached_property
+    def _dlam_dp(self) -> dict:
+        return self._derivatives("dlam_dp", "_dlam_dp")
 
     # ----------------------------------------------------------- lazy symbolic side
     @cached_property
@@ -241,10 +263,16 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         return self._symbolic.shifted(name)
 
 
+def _loaded(fn):
+    return fn.load() if isinstance(fn, LazyFunction) else fn
+
+
 def _from_record(rec, **kw) -> CompiledCharacteristicFunction:
     _check_record(rec)
-    return CompiledCharacteristicFunction(rec, load_numpy_functions(rec["code"], _expected(rec)),
-                                          **kw)
+    n = len(rec["parameters"])
+    lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)]
+    fns = load_numpy_functions(rec["code"], _expected(rec), lazy=lazy)
+    return CompiledCharacteristicFunction(rec, fns, **kw)
 
 
 def cached_characteristic(name: str, source: str, build: Callable[[], CharacteristicFunction],
@@ -274,7 +302,7 @@ def cached_characteristic(name: str, source: str, build: Callable[[], Characteri
         return cached_characteristic(f"{name}|shift:{xname}", source,
                                      lambda: holder["cf"]._symbolic.shifted(xname), shifts=False)
 
-    kw = {"shift": shift if shifts else None}
+    kw = {"shift": shift if shifts else None, "entry": (name, source)}
     rec = _cache.load(name, source)
     if rec is not None:
         try:

@@ -268,3 +268,27 @@ def test_function_outside_the_whitelist_is_used_uncached(cache):
     assert complex(cf(0.5, a=2.0)) == 2.5 + 0j  # 0.5 + H(2) + 1
     assert not any(p.name.startswith("test_heaviside") for p in cache.iterdir()) \
         if cache.exists() else True
+
+
+def test_parameter_derivatives_load_lazily_and_a_tampered_one_is_caught(cache, tmp_path, capsys):
+    """dp_i / dlam_dp_i are validated on first use: a planted call there never runs, is
+    reported once, the entry is dropped, and the values are the symbolic function's."""
+    marker = tmp_path / "MARKER"
+    cached_characteristic(NAME, "k1", _build)
+    path = _entry(cache)
+    pay = PAYLOAD.format(marker=marker)
+    _rewrite(path, lambda p: p.__setitem__("code", p["code"].replace(
+        "def dp_2(lam, a, b, tau):\n", f"def dp_2(lam, a, b, tau):\n    x_ = {pay}\n")))
+    capsys.readouterr()
+    cf = cached_characteristic(NAME, "k1", lambda: pytest.fail("eager parts are intact"))
+    assert capsys.readouterr().err == ""  # nothing of dp_* is looked at yet
+    lam, av, bv, tv = _points(50, seed=3)
+    got = cf.dparam("tau", lam, a=av, b=bv, tau=tv)
+    err = capsys.readouterr().err
+    assert not marker.exists()
+    assert err.count("\n") == 1 and "re-deriving" in err, err
+    np.testing.assert_allclose(got, -lam * bv * np.exp(-lam * tv), rtol=1e-12, atol=1e-12)
+    assert np.array_equal(got, _build().dparam("tau", lam, a=av, b=bv, tau=tv))
+    assert not path.exists()  # dropped: the next run derives and stores it again
+    cached_characteristic(NAME, "k1", _build)
+    assert path.exists()
