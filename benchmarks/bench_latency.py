@@ -76,7 +76,7 @@ def _time(cmd, env):
     r = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                        text=True)
     dt = time.perf_counter() - t0
-    if r.returncode not in (0, 1):
+    if r.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()[-300:]}")
     return dt
 
