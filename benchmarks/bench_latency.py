@@ -3,7 +3,8 @@
 Run:  python benchmarks/bench_latency.py [--repeats 5] [--only version,help,ring,rotating,...]
                                         [--entry module|script|both] [--keep-env-bytecode]
 
-For each command prints the minimum and the median wall time over ``--repeats`` runs (a first,
+For each command prints the minimum and the median wall time over ``--repeats`` runs, and of
+the child's CPU time (user + system; less sensitive to a loaded machine) (a first,
 unmeasured run warms the derivation cache and the file-system cache).  ``module`` runs
 ``python -m ddecont``; ``script`` runs the ``ddecont`` console script next to this Python (both
 count for the issue: the script also goes through ``ddecont.cli:main``).  The tree this file
@@ -29,6 +30,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -72,13 +74,18 @@ def _entries(which):
 
 
 def _time(cmd, env):
+    """``(wall seconds, CPU seconds)`` of one run (CPU: user + system of the child, which a
+    loaded machine inflates much less than the wall time)."""
+    c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     r = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                        text=True)
     dt = time.perf_counter() - t0
+    c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
     if r.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()[-300:]}")
-    return dt
+    return dt, cpu
 
 
 def main(argv=None) -> int:
@@ -99,9 +106,9 @@ def main(argv=None) -> int:
     if bad:
         ap.error(f"unknown command {bad[0]!r}")
     base = [_time([sys.executable, "-c", "pass"], env) for _ in range(args.repeats)]
-    print(f"{'command':<58} {'min s':>7} {'median s':>9} {'wanted':>7}")
-    print(f"{'python -c pass (interpreter start-up)':<58} {min(base):>7.3f} "
-          f"{statistics.median(base):>9.3f} {'':>7}")
+    print(f"{'command':<58} {'min s':>7} {'median s':>9} {'wanted':>7} {'cpu min':>8} "
+          f"{'cpu med':>8}")
+    print(f"{'python -c pass (interpreter start-up)':<58} {_row(base, '')}")
     with tempfile.TemporaryDirectory() as tmp:
         for label, entry in _entries(args.entry):
             for name in names:
@@ -109,14 +116,19 @@ def main(argv=None) -> int:
                     "{models}", MODELS) for a in COMMANDS[name]]
                 cenv = dict(env, **ENV.get(name, {}))
                 _time(cmd, cenv)  # warm-up (derivation cache, page cache)
-                ts = [_time(cmd, cenv) for _ in range(args.repeats)]
+                runs = [_time(cmd, cenv) for _ in range(args.repeats)]
                 shown = f"{label} {' '.join(COMMANDS[name])}".replace("{tmp}", "TMP").replace(
                     "{models}/", "").replace("stability --model", "stability -m")
                 shown += " (no cache)" if name in ENV else ""
-                print(f"{shown[:58]:<58} {min(ts):>7.3f} {statistics.median(ts):>9.3f} "
-                      f"{'< %g' % WANTED[name]:>7}", flush=True)
+                print(f"{shown[:58]:<58} {_row(runs, '< %g' % WANTED[name])}", flush=True)
     print(f"load after: {_load()}")
     return 0
+
+
+def _row(runs, wanted: str) -> str:
+    wall, cpu = [r[0] for r in runs], [r[1] for r in runs]
+    return (f"{min(wall):>7.3f} {statistics.median(wall):>9.3f} {wanted:>7} {min(cpu):>8.3f} "
+            f"{statistics.median(cpu):>8.3f}")
 
 
 def _load() -> str:
