@@ -13,7 +13,10 @@ with :mod:`ast` and accepted only if every node is on a whitelist:
   ``return <expr>``;
 * an expression is a number (int, float, complex), a name (an argument, an
   earlier local, or one of :data:`CONSTANTS`), ``+ - * / **`` and unary ``+ -``
-  (an exponent must be a numeric constant of modulus at most 1024),
+  (an exponent must be a numeric constant of modulus at most 1024; with
+  ``argument_exponents`` it may also be an expression that depends on an
+  argument, for callers whose arguments are always floats, complex numbers
+  or arrays: then no exponent can make Python compute a huge integer),
   or a call ``f(<expr>, ...)`` of a function in :data:`FUNCTIONS` (bound here
   to numpy) with positional arguments only.
 
@@ -31,6 +34,9 @@ grammar parser :func:`ddecont.symbolic.grammar.parse_expression_safe`.
 from __future__ import annotations
 
 import ast
+import gc
+import re
+from contextlib import contextmanager
 from typing import Callable, Mapping
 
 import numpy as np
@@ -84,7 +90,11 @@ def _check_exponent(node, where: str) -> None:
         raise GeneratedCodeError(f"{where}: exponent larger than {MAX_EXPONENT}")
 
 
-def _check_expr(node, names: frozenset, funcs, where: str) -> None:
+def _depends_on(node, tainted) -> bool:
+    return any(isinstance(n, ast.Name) and n.id in tainted for n in ast.walk(node))
+
+
+def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) -> None:
     stack = [node]
     while stack:
         n = stack.pop()
@@ -98,8 +108,11 @@ def _check_expr(node, names: frozenset, funcs, where: str) -> None:
             if not isinstance(n.op, _BINOPS):
                 raise GeneratedCodeError(f"{where}: operator {type(n.op).__name__} not allowed")
             if isinstance(n.op, ast.Pow):
-                _check_exponent(n.right, where)
-                stack.append(n.left)
+                if tainted and _depends_on(n.right, tainted):
+                    stack.extend((n.left, n.right))
+                else:
+                    _check_exponent(n.right, where)
+                    stack.append(n.left)
             else:
                 stack.extend((n.left, n.right))
         elif isinstance(n, ast.UnaryOp):
@@ -116,7 +129,7 @@ def _check_expr(node, names: frozenset, funcs, where: str) -> None:
             raise GeneratedCodeError(f"{where}: {type(n).__name__} not allowed")
 
 
-def _check_function(fn, nargs: int) -> None:
+def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
     where = f"function {fn.name!r}"
     a = fn.args
     if (fn.decorator_list or fn.returns is not None or a.vararg or a.kwarg or a.kwonlyargs
@@ -129,6 +142,7 @@ def _check_function(fn, nargs: int) -> None:
     if len(set(args)) != len(args) or set(args) & (set(FUNCTIONS) | set(CONSTANTS)):
         raise GeneratedCodeError(f"{where}: bad argument names {args}")
     names = set(args) | set(CONSTANTS)
+    tainted = set(args) if argument_exponents else set()  # values derived from an argument
     body = fn.body
     if not body or not isinstance(body[-1], ast.Return) or body[-1].value is None:
         raise GeneratedCodeError(f"{where}: must end with 'return <expression>'")
@@ -139,12 +153,39 @@ def _check_function(fn, nargs: int) -> None:
         tgt = st.targets[0].id
         if tgt in FUNCTIONS or tgt in CONSTANTS or tgt.startswith("__"):
             raise GeneratedCodeError(f"{where}: assignment to {tgt!r} not allowed")
-        _check_expr(st.value, frozenset(names), FUNCTIONS, where)
+        _check_expr(st.value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
         names.add(tgt)
-    _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where)
+        if tainted and _depends_on(st.value, tainted):
+            tainted.add(tgt)
+        else:
+            tainted.discard(tgt)
+    _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
 
 
-def load_numpy_functions(source: str, expected: Mapping[str, int]) -> dict[str, Callable]:
+class LazyFunction:
+    """One generated function whose validation and compilation wait for :meth:`load`.
+
+    ``load()`` returns the function, or raises :class:`GeneratedCodeError` (nothing
+    of a refused text is executed)."""
+
+    def __init__(self, source: str, name: str, nargs: int, argument_exponents: bool):
+        self._source, self.name, self._nargs = source, name, nargs
+        self._argument_exponents, self._fn = argument_exponents, None
+
+    def load(self) -> Callable:
+        if self._fn is None:
+            self._fn = load_numpy_functions(self._source, {self.name: self._nargs},
+                                            argument_exponents=self._argument_exponents
+                                            )[self.name]
+        return self._fn
+
+
+_DEF = re.compile(r"(?m)^(?=def )")
+_DEF_NAME = re.compile(r"def ([A-Za-z_][A-Za-z0-9_]*)\(")
+
+
+def load_numpy_functions(source: str, expected: Mapping[str, int], *,
+                         argument_exponents: bool = False, lazy=()) -> dict[str, Callable]:
     """Validate generated numpy ``source`` and return its functions.
 
     Parameters
@@ -154,27 +195,68 @@ def load_numpy_functions(source: str, expected: Mapping[str, int]) -> dict[str, 
     expected : mapping
         ``{function name: number of arguments}``; the module must define
         exactly these.
+    argument_exponents : bool
+        Accept exponents that depend on an argument (``x**n``); only for
+        callers that pass floats, complex numbers or arrays.
+    lazy : collection of str
+        Names returned as :class:`LazyFunction` (validated and compiled on
+        first :meth:`~LazyFunction.load`): the module is cut at its top-level
+        ``def`` lines, and each piece is checked on its own when loaded.
 
     Raises
     ------
     GeneratedCodeError
         If the source is not of the accepted form (nothing is executed then).
     """
-    tree = _parse(source, "exec", MAX_SOURCE, "generated code")
-    seen = {}
-    for node in tree.body:
-        if not isinstance(node, ast.FunctionDef):
-            raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
-        if node.name not in expected or node.name in seen:
-            raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
-        _check_function(node, expected[node.name])
-        seen[node.name] = node
-    missing = set(expected) - set(seen)
-    if missing:
-        raise GeneratedCodeError(f"generated code lacks functions {sorted(missing)}")
+    lazy = set(lazy) & set(expected)
+    if lazy:
+        if not isinstance(source, str) or len(source) > MAX_SOURCE:
+            raise GeneratedCodeError("generated code is not a string of acceptable size")
+        pieces, late = [], {}
+        for piece in _DEF.split(source):
+            m = _DEF_NAME.match(piece)
+            if m and m.group(1) in lazy and m.group(1) not in late:
+                late[m.group(1)] = LazyFunction(piece, m.group(1), expected[m.group(1)],
+                                                argument_exponents)
+            else:
+                pieces.append(piece)  # checked below with the eager functions
+        if set(late) != lazy:
+            raise GeneratedCodeError(f"generated code lacks functions {sorted(lazy - set(late))}")
+        out = load_numpy_functions("".join(pieces), {k: v for k, v in expected.items()
+                                                      if k not in lazy},
+                                   argument_exponents=argument_exponents)
+        return {**out, **late}
+    with _no_gc():  # building many AST nodes: the cyclic collector would only slow it down
+        tree = _parse(source, "exec", MAX_SOURCE, "generated code")
+        seen = {}
+        for node in tree.body:
+            if not isinstance(node, ast.FunctionDef):
+                raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
+            if node.name not in expected or node.name in seen:
+                raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
+            _check_function(node, expected[node.name], argument_exponents)
+            seen[node.name] = node
+        missing = set(expected) - set(seen)
+        if missing:
+            raise GeneratedCodeError(f"generated code lacks functions {sorted(missing)}")
+        del tree, seen
+        # the validated text itself is compiled (parsing is deterministic: the same tree),
+        # which is faster than compiling the Python-level tree back
+        code = compile(source, "<ddecont generated>", "exec", dont_inherit=True)
     namespace = {"__builtins__": {}, **FUNCTIONS, **CONSTANTS}
-    exec(compile(tree, "<ddecont generated>", "exec"), namespace)  # validated above
+    exec(code, namespace)  # validated above
     return {name: namespace[name] for name in expected}
+
+
+@contextmanager
+def _no_gc():
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def _parse(text, mode: str, max_length: int, what: str):
@@ -198,6 +280,7 @@ def check_expression_text(text: str, symbols, *, max_length: int = 2_000_000) ->
     ------
     GeneratedCodeError
     """
-    tree = _parse(text, "eval", max_length, "expression")
-    _check_expr(tree.body, frozenset(symbols) | SYMPY_CONSTANTS, SYMPY_FUNCTIONS,
-                f"expression {text[:40]!r}")
+    with _no_gc():
+        tree = _parse(text, "eval", max_length, "expression")
+        _check_expr(tree.body, frozenset(symbols) | SYMPY_CONSTANTS, SYMPY_FUNCTIONS,
+                    f"expression {text[:40]!r}")
