@@ -35,9 +35,10 @@ from typing import TYPE_CHECKING, Callable, Mapping, Sequence
 import numpy as np
 
 from ._validation import check_finite
-from .characteristic_coefficients import _Coefficients
+from .characteristic_coefficients import CoefficientMethods
 from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
-from .characteristic_symbols import NeutralRoot, _lam_symbol, _lambdify, exp_decomposition
+from .characteristic_symbols import (NeutralRoot, exp_decomposition, lam_symbol,
+                                     lambdify_function)
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
     import sympy as sp
@@ -50,7 +51,7 @@ def __getattr__(name):
     #: ``LAM``: the symbol every characteristic function uses for the stability exponent
     #: (created on first access, so that importing this module does not import sympy).
     if name == "LAM":
-        return _lam_symbol()
+        return lam_symbol()
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -81,7 +82,7 @@ def merge_params(params, kw) -> dict:
 
 
 @dataclass
-class CharacteristicFunction(_Coefficients):
+class CharacteristicFunction(CoefficientMethods):
     """A characteristic function ``f(lam; p)`` with generated numerics.
 
     Parameters
@@ -117,7 +118,7 @@ class CharacteristicFunction(_Coefficients):
     def __post_init__(self):
         import sympy as sp
 
-        LAM = _lam_symbol()
+        LAM = lam_symbol()
         self.parameters = tuple(self.parameters)
         self.neutral_roots = tuple(self.neutral_roots)
         by_name = {s.name: s for s in self.expr.free_symbols}
@@ -137,7 +138,7 @@ class CharacteristicFunction(_Coefficients):
     # ------------------------------------------------------------------ symbolic
     @property
     def lam(self) -> sp.Symbol:
-        return _lam_symbol()
+        return lam_symbol()
 
     def symbol(self, name: str) -> sp.Symbol:
         import sympy as sp
@@ -148,13 +149,13 @@ class CharacteristicFunction(_Coefficients):
     def dlam_expr(self) -> sp.Expr:
         import sympy as sp
 
-        return sp.diff(self.expr, _lam_symbol())
+        return sp.diff(self.expr, lam_symbol())
 
     @cached_property
     def d2lam_expr(self) -> sp.Expr:
         import sympy as sp
 
-        return sp.diff(self.expr, _lam_symbol(), 2)
+        return sp.diff(self.expr, lam_symbol(), 2)
 
     @property
     def neutral_root_labels(self) -> list[str]:
@@ -174,51 +175,51 @@ class CharacteristicFunction(_Coefficients):
     # ------------------------------------------------------------------ numerics
     @cached_property
     def _args(self):
-        return (_lam_symbol(),) + self._syms
+        return (lam_symbol(),) + self._syms
 
     @cached_property
     def _f(self) -> Callable:
-        return _lambdify(self._args, self.expr, "numpy")
+        return lambdify_function(self._args, self.expr, "numpy")
 
     @cached_property
     def _df(self) -> Callable:
-        return _lambdify(self._args, self.dlam_expr, "numpy")
+        return lambdify_function(self._args, self.dlam_expr, "numpy")
 
     @cached_property
     def _d2f(self) -> Callable:
-        return _lambdify(self._args, self.d2lam_expr, "numpy")
+        return lambdify_function(self._args, self.d2lam_expr, "numpy")
 
     @cached_property
     def _dp(self) -> dict:
-        return {p: _lambdify(self._args, self.expr.diff(s), "numpy")
+        return {p: lambdify_function(self._args, self.expr.diff(s), "numpy")
                 for p, s in zip(self.parameters, self._syms)}
 
     @cached_property
     def _dlam_dp(self) -> dict:
-        return {p: _lambdify(self._args, self.dlam_expr.diff(s), "numpy")
+        return {p: lambdify_function(self._args, self.dlam_expr.diff(s), "numpy")
                 for p, s in zip(self.parameters, self._syms)}
 
     @cached_property
     def _mp(self) -> Callable:
-        return _lambdify(self._args, self.expr, "mpmath")
+        return lambdify_function(self._args, self.expr, "mpmath")
 
     @cached_property
     def _mp_df(self) -> Callable:
-        return _lambdify(self._args, self.dlam_expr, "mpmath")
+        return lambdify_function(self._args, self.dlam_expr, "mpmath")
 
     @cached_property
     def _mp_dp(self) -> dict:
-        return {p: _lambdify(self._args, self.expr.diff(s), "mpmath")
+        return {p: lambdify_function(self._args, self.expr.diff(s), "mpmath")
                 for p, s in zip(self.parameters, self._syms)}
 
     @cached_property
     def _neutral_num(self):
-        return [(_lambdify(self._syms, nr.value, "numpy"), nr.multiplicity)
+        return [(lambdify_function(self._syms, nr.value, "numpy"), nr.multiplicity)
                 for nr in self.neutral_roots]
 
     @cached_property
     def _neutral_mp(self):
-        return [(_lambdify(self._syms, nr.value, "mpmath"), nr.multiplicity)
+        return [(lambdify_function(self._syms, nr.value, "mpmath"), nr.multiplicity)
                 for nr in self.neutral_roots]
 
     def param_values(self, params: Mapping, *, check: bool = True) -> tuple:
@@ -395,6 +396,6 @@ class CharacteristicFunction(_Coefficients):
 
         from .symbolic.grammar import parse_expression_safe
 
-        syms = {p: sp.Symbol(p) for p in parameters} | {"lam": _lam_symbol()}
+        syms = {p: sp.Symbol(p) for p in parameters} | {"lam": lam_symbol()}
         expr = parse_expression_safe(text, syms, where="characteristic function")
         return cls(expr, parameters, **kw)

@@ -27,7 +27,7 @@ from typing import Callable
 from . import _cache
 from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
                         load_numpy_functions)
-from .characteristic import CharacteristicFunction, NeutralRoot, _lam_symbol
+from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
 
@@ -202,7 +202,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
 
         from .symbolic.grammar import parse_expression_safe
 
-        syms = {p: sp.Symbol(p) for p in self.parameters} | {"lam": _lam_symbol()}
+        syms = {p: sp.Symbol(p) for p in self.parameters} | {"lam": lam_symbol()}
         # internal parameters ("_re_shift") are not names of the grammar: parse them as aliases
         alias = {p: f"ddecont_internal_{i}" for i, p in enumerate(self.parameters)
                  if p.startswith("_")}

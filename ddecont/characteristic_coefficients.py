@@ -2,9 +2,9 @@
 
 Written as ``f(lam) = c_0(lam) + sum_k c_k(lam) exp(-lam d_k)`` (:func:`exp_decomposition`),
 
-* :meth:`_Coefficients.modulus_bound` -- the Cauchy radius ``rho`` with every root with
+* :meth:`CoefficientMethods.modulus_bound` -- the Cauchy radius ``rho`` with every root with
   ``Re lam >= 0`` inside ``|lam| <= rho`` (a retarded function: ``deg c_k < deg c_0``);
-* :meth:`_Coefficients.polynomial_coefficient_functions` -- the coefficients of a
+* :meth:`CoefficientMethods.polynomial_coefficient_functions` -- the coefficients of a
   delay-free ``f`` (an ODE) as numeric callables of the parameters.
 
 A mixin of :class:`~ddecont.characteristic.CharacteristicFunction` (it reads ``delay_terms``,
@@ -17,12 +17,12 @@ from functools import cached_property
 
 import numpy as np
 
-from .characteristic_symbols import _lam_symbol, _lambdify
+from .characteristic_symbols import lam_symbol, lambdify_function
 
 __all__: list = []
 
 
-class _Coefficients:
+class CoefficientMethods:
     """Coefficient-based methods of :class:`~ddecont.characteristic.CharacteristicFunction`."""
 
     @cached_property
@@ -45,7 +45,7 @@ class _Coefficients:
             raise ValueError(f"{self.name or 'f'} has no undelayed part; not a retarded DDE")
 
         def coeffs(c):
-            return sp.Poly(c, _lam_symbol()).all_coeffs()
+            return sp.Poly(c, lam_symbol()).all_coeffs()
 
         lead = coeffs(terms[0])
         delayed = [coeffs(c) for d, c in terms.items() if d != 0]
@@ -60,7 +60,7 @@ class _Coefficients:
     def _bound_parts(self):
         """Numeric coefficient callables for :meth:`modulus_bound` (see :attr:`bound_expressions`)."""
         lead, delayed, delays = self.bound_expressions
-        num = lambda e: _lambdify(self._syms, e, "numpy")  # noqa: E731
+        num = lambda e: lambdify_function(self._syms, e, "numpy")  # noqa: E731
         return [num(c) for c in lead], [[num(c) for c in cs] for cs in delayed], \
             [num(d) for d in delays]
 
@@ -78,7 +78,7 @@ class _Coefficients:
         e = sp.expand(self.expr)
         if e.has(sp.exp):
             raise ValueError(f"{self.name or 'f'} has delayed terms; not a polynomial")
-        return sp.Poly(e, _lam_symbol()).all_coeffs()
+        return sp.Poly(e, lam_symbol()).all_coeffs()
 
     @cached_property
     def _poly_coeffs(self) -> list:

@@ -1,10 +1,10 @@
 """The sympy side of a characteristic function: the symbol ``lam``, neutral roots, delay terms.
 
-* :func:`_lam_symbol` -- the one symbol ``lam`` every characteristic function uses for the
+* :func:`lam_symbol` -- the one symbol ``lam`` every characteristic function uses for the
   stability exponent (created on first use, so that importing the core does not import sympy);
 * :class:`NeutralRoot` -- a root forced by a symmetry, valid for all parameter values;
 * :func:`exp_decomposition` -- ``f = sum_k c_k(lam) exp(-lam d_k)``, the delay terms;
-* :func:`_lambdify` -- the numeric code generation used for every generated callable.
+* :func:`lambdify_function` -- the numeric code generation used for every generated callable.
 
 All of them are importable from :mod:`ddecont.characteristic`, which builds on them.
 """
@@ -22,7 +22,7 @@ __all__ = ["NeutralRoot", "exp_decomposition"]
 
 
 @lru_cache(maxsize=None)
-def _lam_symbol():
+def lam_symbol():
     import sympy as sp
 
     return sp.Symbol("lam")
@@ -69,7 +69,7 @@ def exp_decomposition(expr: sp.Expr, lam: sp.Symbol | None = None):
     """
     import sympy as sp
 
-    lam = _lam_symbol() if lam is None else lam
+    lam = lam_symbol() if lam is None else lam
     expr = sp.expand(expr, power_exp=True, mul=True, multinomial=True)
     terms = sp.Add.make_args(expr)
     out: dict = {}
@@ -99,7 +99,7 @@ def exp_decomposition(expr: sp.Expr, lam: sp.Symbol | None = None):
     return {d: sp.expand(c) for d, c in out.items()}
 
 
-def _lambdify(args, expr, module):
+def lambdify_function(args, expr, module):
     import sympy as sp
 
     return sp.lambdify(args, expr, modules=module, cse=True)

@@ -191,7 +191,7 @@ def cached_functions(key: str, expected: dict, build_source) -> dict:
     return fns
 
 
-def _symbols_of(*exprs) -> list[str]:
+def symbol_names(*exprs) -> list[str]:
     return sorted({s.name for e in exprs for s in e.free_symbols})
 
 
@@ -214,7 +214,7 @@ def symbolic_family(state: str, family: str) -> dict:
     out = {"expr": _plain(out["expr"]), "display": _plain(out["display"]),
            "neutral": [NeutralRoot(_plain(n.value), n.multiplicity, n.reason) for n in out["neutral"]]}
     store_cached(key, {"expr": str(out["expr"]), "display": str(out["display"]),
-                       "symbols": _symbols_of(out["expr"], out["display"],
+                       "symbols": symbol_names(out["expr"], out["display"],
                                               *(n.value for n in out["neutral"])),
                        "neutral": [{"value": str(n.value), "multiplicity": n.multiplicity,
                                     "reason": n.reason} for n in out["neutral"]]})

@@ -33,7 +33,7 @@ _E = sp.Symbol("E_delay")
 
 def _cached(key: str, build) -> sp.Expr:
     """``build()`` in plain symbols, through the on-disk derivation cache of :mod:`.characteristic`."""
-    from .characteristic import _symbols_of, load_cached, parse_cached, store_cached
+    from .characteristic import symbol_names, load_cached, parse_cached, store_cached
 
     rec = load_cached(key, ("expr",))
     if rec is not None:
@@ -42,7 +42,7 @@ def _cached(key: str, build) -> sp.Expr:
             return expr
     expr = build()
     expr = expr.subs({s: sp.Symbol(s.name) for s in expr.free_symbols})
-    store_cached(key, {"expr": str(expr), "symbols": _symbols_of(expr)})
+    store_cached(key, {"expr": str(expr), "symbols": symbol_names(expr)})
     return expr
 
 
