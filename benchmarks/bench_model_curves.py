@@ -38,15 +38,16 @@ def run(name, text, p1, p2, r1, r2):
     t0 = time.perf_counter()
     m.derive()
     t_derive = time.perf_counter() - t0
-    timing = {"search": 0.0, "sides": 0.0}
-    orig_line, orig_batch = mc._line_closed, cs.batch_counts
+    timing = {"search": 0.0, "sides": 0.0, "isolas": 0.0, "isola_search": 0.0}
+    orig_line, orig_batch, orig_isola = mc._line_closed, cs.batch_counts, mc._isola_starts
+    inside = {"isola": False}
 
     def line(*a, **k):
         t = time.perf_counter()
         try:
             return orig_line(*a, **k)
         finally:
-            timing["search"] += time.perf_counter() - t
+            timing["isola_search" if inside["isola"] else "search"] += time.perf_counter() - t
 
     def batch(*a, **k):
         t = time.perf_counter()
@@ -55,13 +56,22 @@ def run(name, text, p1, p2, r1, r2):
         finally:
             timing["sides"] += time.perf_counter() - t
 
-    mc._line_closed, cs.batch_counts = line, batch
+    def isola(*a, **k):
+        t = time.perf_counter()
+        inside["isola"] = True
+        try:
+            return orig_isola(*a, **k)
+        finally:
+            inside["isola"] = False
+            timing["isolas"] += time.perf_counter() - t
+
+    mc._line_closed, cs.batch_counts, mc._isola_starts = line, batch, isola
     try:
         t0, c0 = time.perf_counter(), time.process_time()
         res = mc.model_curves(m, "hopf", p1, p2, r1, r2)
         total, cpu = time.perf_counter() - t0, time.process_time() - c0
     finally:
-        mc._line_closed, cs.batch_counts = orig_line, orig_batch
+        mc._line_closed, cs.batch_counts, mc._isola_starts = orig_line, orig_batch, orig_isola
     npts = sum(len(c.records) for c in res.curves)
     kinds = {}
     for s in res.special_points:
@@ -72,9 +82,11 @@ def run(name, text, p1, p2, r1, r2):
           f"{npts} points, "
           f"special points {kinds or 'none'}")
     print(f"  per continued curve point: {1e3 * total / max(npts, 1):.2f} ms")
-    cont = total - timing["search"] - timing["sides"]
+    cont = total - timing["search"] - timing["sides"] - timing["isolas"]
     print(f"  split: start search {timing['search']:.2f} s (includes its line counts), "
-          f"continuation + events {cont:.2f} s, side counts {timing['sides']:.2f} s")
+          f"continuation + events {cont:.2f} s, side counts {timing['sides']:.2f} s, "
+          f"isola grid check {timing['isolas']:.2f} s (of which its line searches "
+          f"{timing['isola_search']:.2f} s)")
 
 
 def main():

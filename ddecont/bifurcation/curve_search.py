@@ -23,7 +23,10 @@ Special points along a curve, located by the continuation's events:
 
 Each curve point carries the unstable counts on both sides of the curve
 (``unstable_left``/``unstable_right``: at ``+-eps`` along the normal that
-points left of the curve's direction in the ``(p1, p2)`` plane).
+points left of the curve's direction in the ``(p1, p2)`` plane scaled by the
+box, the offsets of :func:`ddecont.bifurcation.sides.side_offsets`; the normal
+is not oriented as :func:`~ddecont.bifurcation.sides.curve_normal` does, since
+"left" follows the curve's direction).
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ from ..roots.unstable import count_unstable_grid
 from .curve_result import BifurcationCurve, CurveSet
 from .detection import turning_point
 from .double_hopf import locate_double_hopf
+from .sides import side_offsets, unit
 
 __all__ = ["BifurcationCurve", "CurveSet", "search_curves", "curve_set", "batch_counts",
            "SIDE_EPS"]
@@ -228,14 +232,13 @@ def _records(system, c, cf, side_values, p1, p2, scale):
         for u in system.unknowns:
             if u not in (p1, p2, "omega"):
                 rec[u] = v[u]
-        n = np.array([-t[i2], t[i1]]) / scale
-        nn = float(np.linalg.norm(n))
-        for side, sg in (("unstable_left", 1), ("unstable_right", -1)):
-            rec[side] = None
-            if side_values is not None and nn > 0:
-                d = SIDE_EPS * n / nn * scale
-                wanted.append((len(out), side, side_values(v, v[p1] + sg * d[0],
-                                                           v[p2] + sg * d[1])))
+        rec["unstable_left"] = rec["unstable_right"] = None
+        n = unit((-t[i2] / scale[0], t[i1] / scale[1]))  # left of the direction, scaled
+        if side_values is not None and n != (0.0, 0.0):
+            for (sg,), d in side_offsets({"curve": n}, SIDE_EPS):
+                side = "unstable_left" if sg > 0 else "unstable_right"
+                wanted.append((len(out), side, side_values(v, v[p1] + d[0] * scale[0],
+                                                           v[p2] + d[1] * scale[1])))
         out.append(rec)
     for (i, side, _), cnt in zip(wanted, batch_counts(cf, [w[2] for w in wanted])):
         out[i][side] = cnt

@@ -108,16 +108,17 @@ def locate_sign_changes(fn: Callable[[float], float], grid, *, values=None, vali
 
 
 def locate_count_changes(count: Callable[[float], int | None], grid, *,
-                         xtol: float = 1e-10) -> list:
+                         xtol: float = 1e-10, values=None) -> list:
     """Jumps of an integer indicator (e.g. an unstable count) on ``grid``, bracketed by bisection.
 
     ``count(s)`` may return ``None`` where it is unknown; such points bracket nothing.
     Returns ``[(lo, hi, count_lo, count_hi)]`` with ``hi - lo <= xtol (1 + |lo|)`` and
     ``count(lo) == count_lo != count_hi == count(hi)``; a bisection point where the count is
     unknown or is a third value stops that bracket where it is (still a change).
+    ``values``: the counts on the grid when already computed (all at once).
     """
     grid = np.asarray(grid, dtype=float)
-    vals = [count(float(c)) for c in grid]
+    vals = [count(float(c)) for c in grid] if values is None else list(values)
     out = []
     for k in range(len(grid) - 1):
         lo, hi, clo, chi = float(grid[k]), float(grid[k + 1]), vals[k], vals[k + 1]
@@ -202,9 +203,10 @@ class StartPoint:
                 f"converged={self.converged}, message={self.message!r})")
 
 
-def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Callable,
-                guess: Callable, *, n: int = 41, refine: bool = True, params=None,
-                count: bool = False) -> list:
+def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Callable | None,
+                guess: Callable | None, *, n: int = 41, refine: bool = True, params=None,
+                count: bool = False, values=None, bracket_guess: Callable | None = None,
+                within: float | None = None, accept: Callable | None = None) -> list:
     """Scan ``line`` over ``span`` at fixed ``at`` and solve the system at each sign change.
 
     Parameters
@@ -214,16 +216,17 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     line : str
         The unknown scanned (e.g. ``"b"``).
     span : (float, float)
-        Range of ``line``.
+        Range of ``line``; the grid is ``numpy.linspace(*span, n)``.
     at : mapping
         Values of the unknowns held fixed during the scan (``len(at)`` must
         make the system square once fixed: usually one, e.g. ``{"a": 0.5}``).
-    indicator : callable
+    indicator : callable or None
         ``indicator(values) -> float`` whose sign changes across the curve;
         ``values`` maps every fixed parameter, ``at`` and ``line`` to floats.
         With ``count=True`` an integer that changes across the curve (an
-        unstable count; ``None`` where unknown).
-    guess : callable
+        unstable count; ``None`` where unknown).  May be ``None`` when ``values``
+        is given and nothing is refined.
+    guess : callable or None
         ``guess(values) -> {name: value}`` for the unknowns not in ``at`` and
         not ``line`` (e.g. ``{"omega": ...}``), at the crossing.
     n : int
@@ -234,11 +237,22 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         relative, the crossing being the bracket's midpoint (else the grid bracket's).
     count : bool
         ``indicator`` is a count: its changes, not its sign changes, mark the curve.
+    values : sequence, optional
+        The indicator on the grid, computed by the caller (e.g. all counts at once).
+    bracket_guess : callable, optional
+        ``bracket_guess(lo, hi, i) -> list of {name: value}`` (``i``: the grid index of
+        ``lo``; ``line`` included in each guess): the guesses tried in turn on the
+        bracket ``[lo, hi]`` instead of ``guess``; the first that converges (and passes
+        ``within``/``accept``) is the start.  An empty list gives no start there.
+    within : float, optional
+        Keep a solution only if ``lo - within <= line <= hi + within``.
+    accept : callable, optional
+        ``accept(values) -> bool``: keep a solution only if true.
 
     Returns
     -------
     list of StartPoint
-        One per sign change, converged or not (with the reason).
+        One per sign change (per bracket with a guess), converged or not (with the reason).
     """
     lo, hi = (check_finite(f"{line} lower end", span[0]), check_finite(f"{line} upper end",
                                                                        span[1]))
@@ -259,34 +273,65 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         k = indicator(v)
         return (None if k is None else int(k)) if count else float(k)
 
-    crossings = _line_crossings(ind, np.linspace(lo, hi, n), refine, count)
+    grid = np.linspace(lo, hi, n)
     out = []
-    for c in crossings:
-        v = dict(base)
-        v[line] = c
-        g = dict(guess(v))
-        g[line] = c
-        try:
-            xs = square.solve(g, params=params)
-        except (ContinuationError, ValueError) as exc:
-            out.append(StartPoint(None, None, c, False, str(exc)))
-            continue
-        vals = dict(zip(square.unknowns, xs))
-        vals.update(at)
-        x = system.vector(vals)
-        out.append(StartPoint(x, {u: float(vals[u]) for u in system.unknowns}, c, True,
-                              "converged"))
+    for c, a, b, i in _line_crossings(ind, grid, refine, count, values):
+        if bracket_guess is not None:
+            guesses = bracket_guess(a, b, i)
+        else:
+            v = dict(base)
+            v[line] = c
+            guesses = [{**guess(v), line: c}]
+        sp_ = _solve_start(system, square, at, line, c, guesses, params, within, accept, a, b)
+        if sp_ is not None:
+            out.append(sp_)
     return out
 
 
-def _line_crossings(ind, grid, refine, count) -> list:
-    """Where ``ind`` changes sign (or, ``count``, value) on ``grid`` (see :func:`find_starts`)."""
+def _solve_start(system, square, at, line, c, guesses, params, within, accept, a, b):
+    """The first of ``guesses`` that Newton takes onto the curve (and that is kept), as a
+    StartPoint; a non-converged one with the last reason; None without guesses."""
+    msg = None
+    for g in guesses:
+        try:
+            xs = square.solve(g, params=params)
+        except (ContinuationError, ValueError, ArithmeticError) as exc:
+            msg = str(exc)
+            continue
+        vals = dict(zip(square.unknowns, xs))
+        vals.update(at)
+        if within is not None and not a - within <= vals[line] <= b + within:
+            msg = f"Newton left the bracket [{a:.8g}, {b:.8g}]: {line} = {vals[line]:.8g}"
+            continue
+        if accept is not None and not accept(vals):
+            msg = "solution not accepted"
+            continue
+        x = system.vector(vals)
+        return StartPoint(x, {u: float(vals[u]) for u in system.unknowns}, c, True, "converged")
+    return None if msg is None else StartPoint(None, None, c, False, msg)
+
+
+def _line_crossings(ind, grid, refine, count, values=None) -> list:
+    """``[(crossing, lo, hi, i)]`` where ``ind`` changes sign (or, ``count``, value) on
+    ``grid`` (see :func:`find_starts`); ``values``: ``ind`` on the grid, if known."""
     if count:
-        return [0.5 * (a + b) for a, b, _, _ in
-                locate_count_changes(ind, grid, xtol=1e-10 if refine else np.inf)]
-    if refine:
-        return locate_sign_changes(ind, grid)
-    return [a for a, _ in scan_sign_changes(ind, grid)]
+        idx = {float(g): k for k, g in enumerate(grid)}
+        return [(0.5 * (a + b), a, b, idx.get(a, -1)) for a, b, _, _ in
+                locate_count_changes(ind, grid, xtol=1e-10 if refine else np.inf,
+                                     values=values)]
+    if values is None:
+        values = [ind(float(c)) for c in grid]
+        bad = [k for k, v in enumerate(values) if not np.isfinite(v)]
+        if bad and not refine:  # as scan_sign_changes: defined on the whole line
+            raise ValueError(f"indicator is not finite at {grid[bad[0]]!r}: "
+                             f"{values[bad[0]]!r}")
+    out = []
+    for i, j in sign_change_brackets(values):
+        a, b = float(grid[i]), float(grid[j])
+        c = a if i == j or not refine else float(brentq(
+            ind, a, b, xtol=1e-12 * (1 + abs(a)), rtol=BRENT_RTOL))
+        out.append((c, a, b, i))
+    return out
 
 
 def covered(x, branches: Sequence, col: int, tol) -> bool:

@@ -31,6 +31,7 @@ from ..bifurcation.envelope import deciding_view, refined_crossings
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
                                       hopf_frequency_guesses)
 from ..bifurcation.isolas import grid_lines, unexplained_segments
+from ..bifurcation.start import find_starts
 from ..errors import ContinuationError
 from .parse import ModelError
 
@@ -45,50 +46,90 @@ def _hopf_guesses(cf, vals, count):
 
 
 def _line_closed(S, kind, free, other, value, lo, hi):
-    """Crossings along the line ``other = value``, ``free in [lo, hi]`` (closed form)."""
+    """Crossings along the line ``other = value``, ``free in [lo, hi]`` (closed form).
+
+    Hopf points on a line of the delay of a one-delay model are exact
+    (:func:`_exact_hopf_line`); otherwise the unstable count is sampled at
+    ``LINE_SAMPLES`` points and each change is solved by Newton
+    (:func:`ddecont.bifurcation.start.find_starts` with the counts computed at once).
+    """
     from ..models.analysis import deflated_at_zero
+    exact = _exact_hopf_line(S, kind, free, other, value, lo, hi)
+    if exact is not None:
+        return exact
     eps = 1e-9 * (hi - lo)
     grid = np.linspace(lo + eps, hi - eps, LINE_SAMPLES)
 
-    def point(c):
-        a, b = (c, value) if free == S.p1 else (value, c)
-        return S.point(a, b)
+    def at(c):
+        return (c, value) if free == S.p1 else (value, c)
 
     vals = []
     for c in grid:
         try:
-            vals.append(point(c))
+            vals.append(S.point(*at(c)))
         except (ModelError, ValueError):
             vals.append(None)
     counts = batch_counts(S.cf, vals)
-    base = S.hopf() if kind == "hopf" else S.fold()
-    square = base.fix({other: value})
-    starts = []
-    for i in range(len(grid) - 1):
-        u0, u1 = counts[i], counts[i + 1]
-        if u0 is None or u1 is None or u0 == u1:
-            continue
+
+    def guesses(a, b, i):
         if kind == "fold":
             g0 = deflated_at_zero(S.cf, vals[i])
             g1 = deflated_at_zero(S.cf, vals[i + 1])
             if np.sign(g0) == np.sign(g1):
-                continue
-            guesses = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
+                return []
+            out = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
         else:
+            u0, u1 = counts[i], counts[i + 1]
             j = i + 1 if u1 > u0 else i
-            guesses = [{"omega": w, free: 0.5 * (grid[i] + grid[i + 1])}
-                       for w in _hopf_guesses(S.cf, vals[j], max(u0, u1))]
-        for g in guesses:
-            g.update(S.eq_guess(*((g[free], value) if free == S.p1 else (value, g[free]))))
-            try:
-                x = dict(zip(square.unknowns, square.solve(g)))
-            except (ContinuationError, ValueError, ArithmeticError):
-                continue
-            if grid[i] - 1e-9 <= x[free] <= grid[i + 1] + 1e-9 and (
-                    kind == "fold" or abs(x["omega"]) > 1e-8):
-                x[other] = value
-                starts.append(x)
-                break
+            out = [{"omega": w, free: 0.5 * (grid[i] + grid[i + 1])}
+                   for w in _hopf_guesses(S.cf, vals[j], max(u0, u1))]
+        for g in out:
+            g.update(S.eq_guess(*at(g[free])))
+        return out
+
+    base = S.hopf() if kind == "hopf" else S.fold()
+    found = find_starts(base, free, (lo + eps, hi - eps), {other: value}, None, None,
+                        n=LINE_SAMPLES, refine=False, count=True, values=counts,
+                        bracket_guess=guesses, within=1e-9, accept=lambda x: kind_ok(kind, x))
+    return [dict(s.values) for s in found if s.converged]
+
+
+def _exact_hopf_line(S, kind, free, other, value, lo, hi):
+    """Every Hopf point on the line ``other = value`` when ``free`` is the one delay of the
+    curve characteristic function (:func:`ddecont.roots.one_delay.characteristic_hopf_points`:
+    the real roots of the crossing polynomial ``|P(i w)|^2 - |Q(i w)|^2`` and their delays
+    ``tau_k``; no scan can miss one), each put on the defining system by Newton.
+
+    ``None`` (scan the line instead) for fold curves, a function not of the one-delay form,
+    a delay that is not ``free``, or a point Newton does not keep (it should not happen).
+    """
+    if kind != "hopf" or S.eq_block is not None:
+        return None
+    from ..roots.one_delay import characteristic_hopf_points, split_symbolic
+    try:
+        if split_symbolic(S.cf).tau.name != free:
+            return None
+        eps = 1e-9 * (hi - lo)
+        at = (lambda c: (c, value) if free == S.p1 else (value, c))
+        vals = S.point(*at(0.5 * (lo + hi)))
+        found = characteristic_hopf_points(S.cf, {k: vals[k] for k in S.cf.parameters if k != free},
+                                           tau_max=hi - eps)
+    except (ModelError, ValueError, ArithmeticError):
+        return None
+    square = S.hopf().fix({other: value})
+    starts = []
+    for h in found:
+        if not lo + eps <= h.tau <= hi - eps:
+            continue
+        g = {"omega": h.omega, free: h.tau, **S.eq_guess(*at(h.tau))}
+        try:
+            x = dict(zip(square.unknowns, square.solve(g)))
+        except (ContinuationError, ValueError, ArithmeticError):
+            return None
+        if abs(x[free] - h.tau) > 1e-8 * (1 + abs(h.tau)) or not kind_ok(kind, x):
+            return None
+        x[other] = value
+        starts.append(x)
     return starts
 
 
