@@ -37,12 +37,11 @@ import numpy as np
 
 from ..continuation import ContinuationParameters
 from ..continuation.branch import SpecialKind, SpecialPoint, Status
-from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
 from ..roots.unstable import count_unstable_grid
 from .curve_result import BifurcationCurve, CurveSet
-from .detection import turning_point
+from .detection import bogdanov_takens, turning_point, type_change, zero_hopf
 from .double_hopf import locate_double_hopf
 from .sides import side_offsets, unit
 
@@ -202,12 +201,11 @@ def _on_curve(system, c, st, xy, i1, i2, scale):
 def _events(system, kind, p1, p2, g_test):
     ev = [turning_point(system, p1), turning_point(system, p2)]
     if kind == "hopf":
-        j = system.index("omega")
-        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j], terminal=True))
+        ev.append(bogdanov_takens(system, "omega", terminal=True))
         if g_test is not None:
-            ev.append(Event(SpecialKind.ZERO_HOPF, lambda x: g_test(system.values(x), 0)))
+            ev.append(zero_hopf(system, None, "omega", test=lambda v: g_test(v, 0)))
     elif g_test is not None:
-        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: g_test(system.values(x), 1)))
+        ev.append(type_change(system, SpecialKind.BOGDANOV_TAKENS, lambda v: g_test(v, 1)))
     return ev
 
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 from typing import Callable
 
 from ..continuation import Event
+from ..continuation.events import turning_point_event
 from ..continuation.special import SpecialKind
 from .blocks import cf_values
 
@@ -37,9 +38,7 @@ __all__ = ["turning_point", "bogdanov_takens", "zero_hopf", "type_change"]
 
 def turning_point(system, name: str) -> Event:
     """Turning point of the curve in the unknown ``name`` (tangent component sign change)."""
-    j = system.index(name)
-    return Event(SpecialKind.TURNING_POINT, lambda x, t: t[j], uses_tangent=True,
-                 data={"parameter": str(name), "coordinate": j})
+    return turning_point_event(system.index(name), name)
 
 
 def _frequency(system, omega):
@@ -51,21 +50,26 @@ def _frequency(system, omega):
     return omega, system.index(omega)
 
 
-def bogdanov_takens(system, omega: str | None = None) -> Event:
-    """Bogdanov-Takens point on a Hopf curve: ``g = omega`` changes sign."""
+def bogdanov_takens(system, omega: str | None = None, *, terminal: bool = False) -> Event:
+    """Bogdanov-Takens point on a Hopf curve: ``g = omega`` changes sign (``terminal``: the
+    continuation stops there, e.g. where the Hopf curve ends on a fold curve)."""
     omega, j = _frequency(system, omega)
-    return Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j])
+    return Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j], terminal=terminal)
 
 
-def zero_hopf(system, cf, omega: str | None = None) -> Event:
+def zero_hopf(system, cf, omega: str | None = None, *, test: Callable | None = None) -> Event:
     """Zero-Hopf (fold-Hopf) on a Hopf curve: ``g = Re f(0; p)`` changes sign.
 
-    ``data`` of the located point holds ``omega`` (``~0`` means the zero is a
-    Bogdanov-Takens point, not a zero-Hopf point).
+    ``test(values) -> float`` replaces ``Re f(0; p)`` (``cf`` is then unused), e.g.
+    ``g(0)`` of ``f`` with its neutral roots at 0 divided out, where ``f(0) = 0``
+    identically.  ``data`` of the located point holds ``omega`` (``~0`` means the
+    zero is a Bogdanov-Takens point, not a zero-Hopf point).
     """
     omega, j = _frequency(system, omega)
 
     def g(x):
+        if test is not None:
+            return test(system.values(x))
         return complex(cf(0.0, cf_values(cf, system.values(x)))).real
 
     return Event(SpecialKind.ZERO_HOPF, g, classify=lambda x, t: {"omega": float(x[j])})

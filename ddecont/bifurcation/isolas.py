@@ -29,6 +29,7 @@ from typing import Sequence
 import numpy as np
 
 from .double_hopf import intersect_polylines
+from .start import box_lines
 
 __all__ = ["grid_lines", "unexplained_segments"]
 
@@ -37,7 +38,7 @@ def grid_lines(lo: float, hi: float, n: int) -> np.ndarray:
     """``n`` grid values over ``[lo, hi]``, the ends moved in by ``1e-9 (hi - lo)``
     (as the scan lines are, so that a curve ending on the box's edge is inside)."""
     e = 1e-9 * (hi - lo)
-    return np.linspace(lo + e, hi - e, int(n))
+    return box_lines(lo + e, hi - e, int(n), inset=0.0)
 
 
 def _separated(kind, c0, c1, s0, s1) -> bool:

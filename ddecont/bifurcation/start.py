@@ -93,6 +93,12 @@ def locate_sign_changes(fn: Callable[[float], float], grid, *, values=None, vali
     called at each grid value; ``valid`` as in :func:`sign_change_brackets`.  ``xtol``
     defaults to ``1e-12 (1 + |lo|)`` of each bracket ``[lo, hi]``.
     """
+    return [z for z, _, _, _ in _sign_zeros(fn, grid, values, valid, xtol, rtol)]
+
+
+def _sign_zeros(fn, grid, values=None, valid=None, xtol=None, rtol=BRENT_RTOL) -> list:
+    """``[(zero, lo, hi, i)]``: :func:`locate_sign_changes` with each zero's grid bracket
+    ``[lo, hi] = [grid[i], grid[j]]``."""
     grid = np.asarray(grid, dtype=float)
     if values is None:
         values = [float(fn(float(c))) for c in grid]
@@ -100,10 +106,10 @@ def locate_sign_changes(fn: Callable[[float], float], grid, *, values=None, vali
     for i, j in sign_change_brackets(values, valid):
         a, b = float(grid[i]), float(grid[j])
         if i == j:
-            out.append(a)
+            out.append((a, a, b, i))
             continue
         tol = 1e-12 * (1 + abs(a)) if xtol is None else xtol
-        out.append(float(brentq(fn, a, b, xtol=tol, rtol=rtol)))
+        out.append((float(brentq(fn, a, b, xtol=tol, rtol=rtol)), a, b, i))
     return out
 
 
@@ -240,8 +246,8 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     values : sequence, optional
         The indicator on the grid, computed by the caller (e.g. all counts at once).
     bracket_guess : callable, optional
-        ``bracket_guess(lo, hi, i) -> list of {name: value}`` (``i``: the grid index of
-        ``lo``; ``line`` included in each guess): the guesses tried in turn on the
+        ``bracket_guess(lo, hi, i) -> list of {name: value}`` (``i``: the grid interval
+        ``[grid[i], grid[i + 1]]`` holding ``lo``; ``line`` included in each guess): the guesses tried in turn on the
         bracket ``[lo, hi]`` instead of ``guess``; the first that converges (and passes
         ``within``/``accept``) is the start.  An empty list gives no start there.
     within : float, optional
@@ -314,24 +320,19 @@ def _solve_start(system, square, at, line, c, guesses, params, within, accept, a
 def _line_crossings(ind, grid, refine, count, values=None) -> list:
     """``[(crossing, lo, hi, i)]`` where ``ind`` changes sign (or, ``count``, value) on
     ``grid`` (see :func:`find_starts`); ``values``: ``ind`` on the grid, if known."""
+    def cell(a):  # the grid interval [grid[i], grid[i + 1]] holding a
+        return int(min(max(np.searchsorted(grid, a, side="right") - 1, 0), len(grid) - 2))
+
     if count:
-        idx = {float(g): k for k, g in enumerate(grid)}
-        return [(0.5 * (a + b), a, b, idx.get(a, -1)) for a, b, _, _ in
+        return [(0.5 * (a + b), a, b, cell(a)) for a, b, _, _ in
                 locate_count_changes(ind, grid, xtol=1e-10 if refine else np.inf,
                                      values=values)]
-    if values is None:
-        values = [ind(float(c)) for c in grid]
-        bad = [k for k, v in enumerate(values) if not np.isfinite(v)]
-        if bad and not refine:  # as scan_sign_changes: defined on the whole line
-            raise ValueError(f"indicator is not finite at {grid[bad[0]]!r}: "
-                             f"{values[bad[0]]!r}")
-    out = []
-    for i, j in sign_change_brackets(values):
-        a, b = float(grid[i]), float(grid[j])
-        c = a if i == j or not refine else float(brentq(
-            ind, a, b, xtol=1e-12 * (1 + abs(a)), rtol=BRENT_RTOL))
-        out.append((c, a, b, i))
-    return out
+    if values is None and not refine:  # every value finite (scan_sign_changes refuses others)
+        return [(a, a, b, cell(a)) for a, b in scan_sign_changes(ind, grid)]
+    if refine:
+        return _sign_zeros(ind, grid, values)
+    return [(a, a, b, i) for i, j in sign_change_brackets(values)
+            for a, b in [(float(grid[i]), float(grid[j]))]]
 
 
 def covered(x, branches: Sequence, col: int, tol) -> bool:

@@ -31,7 +31,7 @@ from ..bifurcation.envelope import deciding_view, refined_crossings
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
                                       hopf_frequency_guesses)
 from ..bifurcation.isolas import grid_lines, unexplained_segments
-from ..bifurcation.start import find_starts
+from ..bifurcation.start import box_lines, find_starts
 from ..errors import ContinuationError
 from .parse import ModelError
 
@@ -39,10 +39,6 @@ __all__ = ["model_curves", "envelope", "LINE_SAMPLES"]
 
 #: Points sampled along each line in the closed-form case.
 LINE_SAMPLES = 41
-
-
-def _hopf_guesses(cf, vals, count):
-    return hopf_frequency_guesses(cf, vals)
 
 
 def _line_closed(S, kind, free, other, value, lo, hi):
@@ -79,10 +75,9 @@ def _line_closed(S, kind, free, other, value, lo, hi):
                 return []
             out = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
         else:
-            u0, u1 = counts[i], counts[i + 1]
-            j = i + 1 if u1 > u0 else i
+            j = i + 1 if counts[i + 1] > counts[i] else i  # the more unstable end
             out = [{"omega": w, free: 0.5 * (grid[i] + grid[i + 1])}
-                   for w in _hopf_guesses(S.cf, vals[j], max(u0, u1))]
+                   for w in hopf_frequency_guesses(S.cf, vals[j])]
         for g in out:
             g.update(S.eq_guess(*at(g[free])))
         return out
@@ -167,7 +162,10 @@ def _line_numeric(S, kind, free, other, value, lo, hi):
 
 
 def _lines(lo, hi, n):
-    return [lo, hi] + list(np.linspace(lo, hi, n + 2)[1:-1])
+    """The two edges ``lo``, ``hi`` and ``n`` equally spaced lines between them
+    (:func:`~ddecont.bifurcation.start.box_lines`, edges first)."""
+    v = box_lines(lo, hi, n + 2, inset=0.0)
+    return [v[0], v[-1]] + list(v[1:-1])
 
 
 def _scan_starts(S, kind, p1, p2, box, n_lines, progress):

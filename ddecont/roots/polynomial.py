@@ -4,7 +4,7 @@ A polynomial ``p(lam) = c_0 lam^d + c_1 lam^(d-1) + ... + c_d`` is given by its
 coefficients, highest degree first (numpy's convention), real or complex.
 
 Roots are the eigenvalues of the companion matrix (``numpy.linalg.eigvals``,
-vectorised over a stack of polynomials).  A root with
+vectorised over a stack of polynomials).  A root with ::
 
     |Re lam| <= axis_tol * (1 + max_j |lam_j|)                           (1)
 
