@@ -137,3 +137,46 @@ def test_find_starts_on_a_count_change_is_the_hopf_point():
     assert s.converged and abs(s.crossing - b_cf) < 1e-9
     np.testing.assert_allclose([s.values["omega"], s.values["a"], s.values["b"]],
                                [w_cf, a0, b_cf], atol=1e-10)
+
+
+def test_find_starts_with_given_counts_and_bracket_guesses():
+    """The model-file line search: counts computed by the caller (``values``), several
+    guesses per bracket (``bracket_guess``), a solution outside the bracket or refused by
+    ``accept`` skipped; against Hayes' closed-form Hopf point as above."""
+    from ddecont.bifurcation import find_starts, hopf_system
+    from ddecont.characteristic import CharacteristicFunction
+    from ddecont.roots import count_unstable
+    from scipy.optimize import brentq
+
+    tau, a0 = 1.3, 0.2
+    cf = CharacteristicFunction.from_string("lam - a - b*exp(-lam*tau)", ["a", "b", "tau"])
+    system = hopf_system(cf, "a", "b", {"tau": tau})
+    w_cf = brentq(lambda w: w / np.tan(w * tau) - a0, 1e-6, np.pi / tau - 1e-9)
+    b_cf = -w_cf / np.sin(w_cf * tau)
+    grid = np.linspace(-4.0, -0.5, 15)
+    counts = [count_unstable(cf, a=a0, b=b, tau=tau).count for b in grid]
+    seen = []
+
+    def guesses(lo, hi, i):
+        seen.append((lo, hi, i))
+        # the first guess converges on the next Hopf curve (w tau in (2 pi, 3 pi)), far
+        # outside the bracket; the second is refused by accept; the third is kept
+        return [{"omega": 6.5, "b": -7.0}, {"omega": -1.0, "b": 0.5 * (lo + hi)},
+                {"omega": 1.0, "b": 0.5 * (lo + hi)}]
+
+    (s,) = find_starts(system, "b", (-4.0, -0.5), {"a": a0}, None, None, n=15, refine=False,
+                       count=True, values=counts, bracket_guess=guesses, within=1e-9,
+                       accept=lambda v: v["omega"] > 0)
+    ((lo, hi, i),) = seen
+    assert grid[i] == lo and grid[i + 1] == hi and lo < b_cf < hi
+    assert s.converged and s.crossing == 0.5 * (lo + hi)
+    np.testing.assert_allclose([s.values["omega"], s.values["a"], s.values["b"]],
+                               [w_cf, a0, b_cf], atol=1e-10)
+    # nothing kept: one non-converged start with the last reason
+    (bad,) = find_starts(system, "b", (-4.0, -0.5), {"a": a0}, None, None, n=15,
+                         refine=False, count=True, values=counts,
+                         bracket_guess=lambda lo, hi, i: [{"omega": 1.0, "b": lo}],
+                         accept=lambda v: False)
+    assert not bad.converged and "not accepted" in bad.message
+    assert find_starts(system, "b", (-4.0, -0.5), {"a": a0}, None, None, n=15, refine=False,
+                       count=True, values=counts, bracket_guess=lambda lo, hi, i: []) == []

@@ -246,30 +246,19 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
     values : sequence, optional
         The indicator on the grid, computed by the caller (e.g. all counts at once).
     bracket_guess : callable, optional
-        ``bracket_guess(lo, hi, i) -> list of {name: value}`` (``i``: the grid interval
-        ``[grid[i], grid[i + 1]]`` holding ``lo``; ``line`` included in each guess): the guesses tried in turn on the
-        bracket ``[lo, hi]`` instead of ``guess``; the first that converges (and passes
-        ``within``/``accept``) is the start.  An empty list gives no start there.
-    within : float, optional
-        Keep a solution only if ``lo - within <= line <= hi + within``.
-    accept : callable, optional
-        ``accept(values) -> bool``: keep a solution only if true.
+        ``bracket_guess(lo, hi, i) -> [{name: value}]`` replaces ``guess``: the guesses
+        (``line`` included) tried in turn on the bracket ``[lo, hi]`` (in the grid interval
+        ``i``); the first kept is the start, an empty list gives none.
+    within, accept : optional
+        Keep a solution only if ``lo - within <= line <= hi + within``, and if
+        ``accept(values)`` is true.
 
     Returns
     -------
     list of StartPoint
         One per sign change (per bracket with a guess), converged or not (with the reason).
     """
-    lo, hi = (check_finite(f"{line} lower end", span[0]), check_finite(f"{line} upper end",
-                                                                       span[1]))
-    if not lo < hi:
-        raise ValueError(f"span of {line!r} must be increasing, got {span!r}")
-    if not isinstance(n, int) or n < 2:
-        raise ValueError(f"n must be an integer >= 2, got {n!r}")
-    square = system.fix({k: check_finite(k, v) for k, v in at.items()})
-    if square.n_equations != square.n_unknowns:
-        raise ValueError(f"fixing {list(at)} leaves {square.n_unknowns} unknowns for "
-                         f"{square.n_equations} equations; not square")
+    lo, hi, square = _line_system(system, line, span, at, n)
     base = dict(system.fixed)
     base.update(at)
 
@@ -292,6 +281,21 @@ def find_starts(system, line: str, span, at: Mapping[str, float], indicator: Cal
         if sp_ is not None:
             out.append(sp_)
     return out
+
+
+def _line_system(system, line, span, at, n):
+    """``(lo, hi, square)``: the checked span and the system with ``at`` fixed (square)."""
+    lo, hi = (check_finite(f"{line} lower end", span[0]), check_finite(f"{line} upper end",
+                                                                       span[1]))
+    if not lo < hi:
+        raise ValueError(f"span of {line!r} must be increasing, got {span!r}")
+    if not isinstance(n, int) or n < 2:
+        raise ValueError(f"n must be an integer >= 2, got {n!r}")
+    square = system.fix({k: check_finite(k, v) for k, v in at.items()})
+    if square.n_equations != square.n_unknowns:
+        raise ValueError(f"fixing {list(at)} leaves {square.n_unknowns} unknowns for "
+                         f"{square.n_equations} equations; not square")
+    return lo, hi, square
 
 
 def _solve_start(system, square, at, line, c, guesses, params, within, accept, a, b):
