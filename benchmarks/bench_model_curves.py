@@ -5,7 +5,9 @@ Prints, for a scalar two-delay model and a two-variable three-delay model:
 * the seconds for the whole box (start search along the box edges and interior
   lines, continuation of every curve, side counts at every point, special points);
 * the seconds per continued curve point (the whole box divided by the points);
-* the split: start search / continuation + events / side counts.
+* the split: start search / continuation + events / side counts / the isola grid
+  check (``4 (n_lines + 1) + 1 = 17`` values per parameter: 289 certified counts and
+  signs of ``g(0)``, then a short line search on each unexplained grid segment).
 
 No peer runs here (DDE-BIFTOOL needs MATLAB); the issue quotes over a minute
 for a comparable box with it.  Run: ``python benchmarks/bench_model_curves.py``.

@@ -11,8 +11,11 @@ Glue between a :class:`~ddecont.models.file.DDEModel` and
 * start points are the Hopf/fold points detected along lines of the box: the
   four edges and ``n_lines`` interior lines in each parameter.  With a
   closed-form equilibrium the unstable count is sampled along the line and
-  each change is solved by Newton; with a numeric one the branches of
-  equilibria along the line are continued
+  each change is solved by Newton (:func:`ddecont.bifurcation.start.find_starts`),
+  except on a line of the delay of a one-delay characteristic function, where
+  every Hopf point is exact (the crossing polynomial,
+  :func:`ddecont.roots.one_delay.characteristic_hopf_points`); with a numeric
+  equilibrium the branches of equilibria along the line are continued
   (:func:`ddecont.bifurcation.equilibria.continue_equilibria`) and their
   special points taken;
 * :func:`envelope` is the old *stability-deciding* view: for each ``p1`` on a
