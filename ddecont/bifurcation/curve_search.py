@@ -209,13 +209,14 @@ def _events(system, kind, p1, p2, g_test):
     return ev
 
 
-def _count(cf, vals):
+def _count(cf, vals, on_axis=True):
     if vals is None:
         return None
     try:
-        return count_unstable(cf, params=vals).count
+        res = count_unstable(cf, params=vals)
     except (RootCountError, ValueError, ArithmeticError):
         return None
+    return res.count if on_axis or not res.on_axis else None
 
 
 def _records(system, c, cf, side_values, p1, p2, scale):
@@ -243,9 +244,11 @@ def _records(system, c, cf, side_values, p1, p2, scale):
     return out
 
 
-def batch_counts(cf, values):
+def batch_counts(cf, values, *, on_axis: bool = True):
     """Certified counts at many parameter points at once (``count_unstable_grid``);
-    ``None`` where a point is missing or its count could not be certified."""
+    ``None`` where a point is missing or its count could not be certified, and, with
+    ``on_axis=False``, where a root lies on the imaginary axis (the point is on a curve,
+    so its count is no side's)."""
     idx = [i for i, v in enumerate(values) if v is not None]
     out = [None] * len(values)
     if not idx:
@@ -254,9 +257,9 @@ def batch_counts(cf, values):
     try:
         g = count_unstable_grid(cf, grid, on_failure="mark")
     except (RootCountError, ValueError, ArithmeticError):
-        return [_count(cf, v) for v in values]
-    for i, c in zip(idx, g.count.ravel()):
-        out[i] = int(c) if c >= 0 else None
+        return [_count(cf, v, on_axis) for v in values]
+    for k, (i, c) in enumerate(zip(idx, g.count.ravel())):
+        out[i] = int(c) if c >= 0 and (on_axis or k not in g.on_axis) else None
     return out
 
 

@@ -192,7 +192,8 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
     """Starts on the curves the scan lines missed: grid segments whose counts (or signs of
     ``g(0)``) change with no continued curve crossing them
     (:func:`ddecont.bifurcation.isolas.unexplained_segments`), each searched as a short
-    scan line.  Only the model's own equilibrium is sampled on the grid."""
+    scan line.  Only the model's own equilibrium is sampled on the grid; a grid point with
+    a root on the imaginary axis has no count here (it lies on a curve)."""
     from .analysis import deflated_at_zero
     g1, g2 = (grid_lines(lo, hi, n_grid) for lo, hi in box)
     vals = []
@@ -202,7 +203,9 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
                 vals.append(S.point(float(a), float(b)))
             except (ModelError, ValueError, ArithmeticError):
                 vals.append(None)
-    counts = None if kind == "fold" else batch_counts(S.cf, vals)
+    # a grid point with a root on the axis lies on a curve (e.g. exactly on a fold line):
+    # its count is no side's, and a change next to it is not evidence of a missed curve
+    counts = None if kind == "fold" else batch_counts(S.cf, vals, on_axis=False)
     signs = []
     for v in vals:
         try:
