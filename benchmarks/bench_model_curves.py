@@ -1,6 +1,6 @@
 """Benchmark: every Hopf curve of a model file in a box, by continuation.
 
-Prints, for a scalar two-delay model and a two-variable three-delay model:
+Prints, for a scalar two-delay model (two boxes) and a two-variable three-delay model:
 
 * the seconds for the whole box (start search along the box edges and interior
   lines, continuation of every curve, side counts at every point, special points);
@@ -23,6 +23,11 @@ variables = ["x"]
 parameters = { a = 1.0, b = 1.0, t1 = 1.0, t2 = 2.0 }
 equations = ["-a*x(t - t1) - b*x(t - t2)"]
 """, "a", "b", (-4.0, 2.0), (-5.0, 5.0)),
+    "two delays, scalar, the docs' box (grid points on the fold line a + b = 0)": ("""
+variables = ["x"]
+parameters = { a = 1.0, b = 1.0, t1 = 1.0, t2 = 2.0 }
+equations = ["-a*x(t - t1) - b*x(t - t2)"]
+""", "a", "b", (-4.0, 4.0), (-4.0, 4.0)),
     "three delays, two variables": ("""
 variables = ["x", "y"]
 parameters = { a = -1.0, b = 1.0, c = 0.5, t1 = 1.0, t2 = 1.5, t3 = 0.7 }
