@@ -23,7 +23,10 @@ Special points along a curve, located by the continuation's events:
 
 Each curve point carries the unstable counts on both sides of the curve
 (``unstable_left``/``unstable_right``: at ``+-eps`` along the normal that
-points left of the curve's direction in the ``(p1, p2)`` plane).
+points left of the curve's direction in the ``(p1, p2)`` plane scaled by the
+box, the offsets of :func:`ddecont.bifurcation.sides.side_offsets`; the normal
+is not oriented as :func:`~ddecont.bifurcation.sides.curve_normal` does, since
+"left" follows the curve's direction).
 """
 
 from __future__ import annotations
@@ -34,13 +37,13 @@ import numpy as np
 
 from ..continuation import ContinuationParameters
 from ..continuation.branch import SpecialKind, SpecialPoint, Status
-from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
 from ..roots.unstable import count_unstable_grid
 from .curve_result import BifurcationCurve, CurveSet
-from .detection import turning_point
+from .detection import bogdanov_takens, turning_point, type_change, zero_hopf
 from .double_hopf import locate_double_hopf
+from .sides import side_offsets, unit
 
 __all__ = ["BifurcationCurve", "CurveSet", "search_curves", "curve_set", "batch_counts",
            "SIDE_EPS"]
@@ -198,22 +201,22 @@ def _on_curve(system, c, st, xy, i1, i2, scale):
 def _events(system, kind, p1, p2, g_test):
     ev = [turning_point(system, p1), turning_point(system, p2)]
     if kind == "hopf":
-        j = system.index("omega")
-        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: x[j], terminal=True))
+        ev.append(bogdanov_takens(system, "omega", terminal=True))
         if g_test is not None:
-            ev.append(Event(SpecialKind.ZERO_HOPF, lambda x: g_test(system.values(x), 0)))
+            ev.append(zero_hopf(system, None, "omega", test=lambda v: g_test(v, 0)))
     elif g_test is not None:
-        ev.append(Event(SpecialKind.BOGDANOV_TAKENS, lambda x: g_test(system.values(x), 1)))
+        ev.append(type_change(system, SpecialKind.BOGDANOV_TAKENS, lambda v: g_test(v, 1)))
     return ev
 
 
-def _count(cf, vals):
+def _count(cf, vals, on_axis=True):
     if vals is None:
         return None
     try:
-        return count_unstable(cf, params=vals).count
+        res = count_unstable(cf, params=vals)
     except (RootCountError, ValueError, ArithmeticError):
         return None
+    return res.count if on_axis or not res.on_axis else None
 
 
 def _records(system, c, cf, side_values, p1, p2, scale):
@@ -228,23 +231,24 @@ def _records(system, c, cf, side_values, p1, p2, scale):
         for u in system.unknowns:
             if u not in (p1, p2, "omega"):
                 rec[u] = v[u]
-        n = np.array([-t[i2], t[i1]]) / scale
-        nn = float(np.linalg.norm(n))
-        for side, sg in (("unstable_left", 1), ("unstable_right", -1)):
-            rec[side] = None
-            if side_values is not None and nn > 0:
-                d = SIDE_EPS * n / nn * scale
-                wanted.append((len(out), side, side_values(v, v[p1] + sg * d[0],
-                                                           v[p2] + sg * d[1])))
+        rec["unstable_left"] = rec["unstable_right"] = None
+        n = unit((-t[i2] / scale[0], t[i1] / scale[1]))  # left of the direction, scaled
+        if side_values is not None and n != (0.0, 0.0):
+            for (sg,), d in side_offsets({"curve": n}, SIDE_EPS):
+                side = "unstable_left" if sg > 0 else "unstable_right"
+                wanted.append((len(out), side, side_values(v, v[p1] + d[0] * scale[0],
+                                                           v[p2] + d[1] * scale[1])))
         out.append(rec)
     for (i, side, _), cnt in zip(wanted, batch_counts(cf, [w[2] for w in wanted])):
         out[i][side] = cnt
     return out
 
 
-def batch_counts(cf, values):
+def batch_counts(cf, values, *, on_axis: bool = True):
     """Certified counts at many parameter points at once (``count_unstable_grid``);
-    ``None`` where a point is missing or its count could not be certified."""
+    ``None`` where a point is missing or its count could not be certified, and, with
+    ``on_axis=False``, where a root lies on the imaginary axis (the point is on a curve,
+    so its count is no side's)."""
     idx = [i for i, v in enumerate(values) if v is not None]
     out = [None] * len(values)
     if not idx:
@@ -253,9 +257,9 @@ def batch_counts(cf, values):
     try:
         g = count_unstable_grid(cf, grid, on_failure="mark")
     except (RootCountError, ValueError, ArithmeticError):
-        return [_count(cf, v) for v in values]
-    for i, c in zip(idx, g.count.ravel()):
-        out[i] = int(c) if c >= 0 else None
+        return [_count(cf, v, on_axis) for v in values]
+    for k, (i, c) in enumerate(zip(idx, g.count.ravel())):
+        out[i] = int(c) if c >= 0 and (on_axis or k not in g.on_axis) else None
     return out
 
 

@@ -11,8 +11,11 @@ Glue between a :class:`~ddecont.models.file.DDEModel` and
 * start points are the Hopf/fold points detected along lines of the box: the
   four edges and ``n_lines`` interior lines in each parameter.  With a
   closed-form equilibrium the unstable count is sampled along the line and
-  each change is solved by Newton; with a numeric one the branches of
-  equilibria along the line are continued
+  each change is solved by Newton (:func:`ddecont.bifurcation.start.find_starts`),
+  except on a line of the delay of a one-delay characteristic function, where
+  every Hopf point is exact (the crossing polynomial,
+  :func:`ddecont.roots.one_delay.characteristic_hopf_points`); with a numeric
+  equilibrium the branches of equilibria along the line are continued
   (:func:`ddecont.bifurcation.equilibria.continue_equilibria`) and their
   special points taken;
 * :func:`envelope` is the old *stability-deciding* view: for each ``p1`` on a
@@ -31,6 +34,7 @@ from ..bifurcation.envelope import deciding_view, refined_crossings
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
                                       hopf_frequency_guesses)
 from ..bifurcation.isolas import grid_lines, unexplained_segments
+from ..bifurcation.start import box_lines, find_starts
 from ..errors import ContinuationError
 from .parse import ModelError
 
@@ -40,55 +44,90 @@ __all__ = ["model_curves", "envelope", "LINE_SAMPLES"]
 LINE_SAMPLES = 41
 
 
-def _hopf_guesses(cf, vals, count):
-    return hopf_frequency_guesses(cf, vals)
-
-
 def _line_closed(S, kind, free, other, value, lo, hi):
-    """Crossings along the line ``other = value``, ``free in [lo, hi]`` (closed form)."""
+    """Crossings along the line ``other = value``, ``free in [lo, hi]`` (closed form).
+
+    Hopf points on a line of the delay of a one-delay model are exact
+    (:func:`_exact_hopf_line`); otherwise the unstable count is sampled at
+    ``LINE_SAMPLES`` points and each change is solved by Newton
+    (:func:`ddecont.bifurcation.start.find_starts` with the counts computed at once).
+    """
     from ..models.analysis import deflated_at_zero
+    exact = _exact_hopf_line(S, kind, free, other, value, lo, hi)
+    if exact is not None:
+        return exact
     eps = 1e-9 * (hi - lo)
     grid = np.linspace(lo + eps, hi - eps, LINE_SAMPLES)
 
-    def point(c):
-        a, b = (c, value) if free == S.p1 else (value, c)
-        return S.point(a, b)
+    def at(c):
+        return (c, value) if free == S.p1 else (value, c)
 
     vals = []
     for c in grid:
         try:
-            vals.append(point(c))
+            vals.append(S.point(*at(c)))
         except (ModelError, ValueError):
             vals.append(None)
     counts = batch_counts(S.cf, vals)
-    base = S.hopf() if kind == "hopf" else S.fold()
-    square = base.fix({other: value})
-    starts = []
-    for i in range(len(grid) - 1):
-        u0, u1 = counts[i], counts[i + 1]
-        if u0 is None or u1 is None or u0 == u1:
-            continue
+
+    def guesses(a, b, i):
         if kind == "fold":
             g0 = deflated_at_zero(S.cf, vals[i])
             g1 = deflated_at_zero(S.cf, vals[i + 1])
             if np.sign(g0) == np.sign(g1):
-                continue
-            guesses = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
+                return []
+            out = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
         else:
-            j = i + 1 if u1 > u0 else i
-            guesses = [{"omega": w, free: 0.5 * (grid[i] + grid[i + 1])}
-                       for w in _hopf_guesses(S.cf, vals[j], max(u0, u1))]
-        for g in guesses:
-            g.update(S.eq_guess(*((g[free], value) if free == S.p1 else (value, g[free]))))
-            try:
-                x = dict(zip(square.unknowns, square.solve(g)))
-            except (ContinuationError, ValueError, ArithmeticError):
-                continue
-            if grid[i] - 1e-9 <= x[free] <= grid[i + 1] + 1e-9 and (
-                    kind == "fold" or abs(x["omega"]) > 1e-8):
-                x[other] = value
-                starts.append(x)
-                break
+            j = i + 1 if counts[i + 1] > counts[i] else i  # the more unstable end
+            out = [{"omega": w, free: 0.5 * (grid[i] + grid[i + 1])}
+                   for w in hopf_frequency_guesses(S.cf, vals[j])]
+        for g in out:
+            g.update(S.eq_guess(*at(g[free])))
+        return out
+
+    base = S.hopf() if kind == "hopf" else S.fold()
+    found = find_starts(base, free, (lo + eps, hi - eps), {other: value}, None, None,
+                        n=LINE_SAMPLES, refine=False, count=True, values=counts,
+                        bracket_guess=guesses, within=1e-9, accept=lambda x: kind_ok(kind, x))
+    return [dict(s.values) for s in found if s.converged]
+
+
+def _exact_hopf_line(S, kind, free, other, value, lo, hi):
+    """Every Hopf point on the line ``other = value`` when ``free`` is the one delay of the
+    curve characteristic function (:func:`ddecont.roots.one_delay.characteristic_hopf_points`:
+    the real roots of the crossing polynomial ``|P(i w)|^2 - |Q(i w)|^2`` and their delays
+    ``tau_k``; no scan can miss one), each put on the defining system by Newton.
+
+    ``None`` (scan the line instead) for fold curves, a function not of the one-delay form,
+    a delay that is not ``free``, or a point Newton does not keep (it should not happen).
+    """
+    if kind != "hopf" or S.eq_block is not None:
+        return None
+    from ..roots.one_delay import characteristic_hopf_points, split_symbolic
+    try:
+        if split_symbolic(S.cf).tau.name != free:
+            return None
+        eps = 1e-9 * (hi - lo)
+        at = (lambda c: (c, value) if free == S.p1 else (value, c))
+        vals = S.point(*at(0.5 * (lo + hi)))
+        found = characteristic_hopf_points(S.cf, {k: vals[k] for k in S.cf.parameters if k != free},
+                                           tau_max=hi - eps)
+    except (ModelError, ValueError, ArithmeticError):
+        return None
+    square = S.hopf().fix({other: value})
+    starts = []
+    for h in found:
+        if not lo + eps <= h.tau <= hi - eps:
+            continue
+        g = {"omega": h.omega, free: h.tau, **S.eq_guess(*at(h.tau))}
+        try:
+            x = dict(zip(square.unknowns, square.solve(g)))
+        except (ContinuationError, ValueError, ArithmeticError):
+            return None
+        if abs(x[free] - h.tau) > 1e-8 * (1 + abs(h.tau)) or not kind_ok(kind, x):
+            return None
+        x[other] = value
+        starts.append(x)
     return starts
 
 
@@ -126,7 +165,10 @@ def _line_numeric(S, kind, free, other, value, lo, hi):
 
 
 def _lines(lo, hi, n):
-    return [lo, hi] + list(np.linspace(lo, hi, n + 2)[1:-1])
+    """The two edges ``lo``, ``hi`` and ``n`` equally spaced lines between them
+    (:func:`~ddecont.bifurcation.start.box_lines`, edges first)."""
+    v = box_lines(lo, hi, n + 2, inset=0.0)
+    return [v[0], v[-1]] + list(v[1:-1])
 
 
 def _scan_starts(S, kind, p1, p2, box, n_lines, progress):
@@ -150,7 +192,8 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
     """Starts on the curves the scan lines missed: grid segments whose counts (or signs of
     ``g(0)``) change with no continued curve crossing them
     (:func:`ddecont.bifurcation.isolas.unexplained_segments`), each searched as a short
-    scan line.  Only the model's own equilibrium is sampled on the grid."""
+    scan line.  Only the model's own equilibrium is sampled on the grid; a grid point with
+    a root on the imaginary axis has no count here (it lies on a curve)."""
     from .analysis import deflated_at_zero
     g1, g2 = (grid_lines(lo, hi, n_grid) for lo, hi in box)
     vals = []
@@ -160,7 +203,9 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
                 vals.append(S.point(float(a), float(b)))
             except (ModelError, ValueError, ArithmeticError):
                 vals.append(None)
-    counts = None if kind == "fold" else batch_counts(S.cf, vals)
+    # a grid point with a root on the axis lies on a curve (e.g. exactly on a fold line):
+    # its count is no side's, and a change next to it is not evidence of a missed curve
+    counts = None if kind == "fold" else batch_counts(S.cf, vals, on_axis=False)
     signs = []
     for v in vals:
         try:
