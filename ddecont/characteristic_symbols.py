@@ -92,6 +92,15 @@ def exp_decomposition(expr: sp.Expr, lam: sp.Symbol | None = None):
                 d = -arg.coeff(lam, 1)
                 delay += d
                 coeff *= sp.exp(sp.simplify(arg + d * lam))
+            elif ex.is_Integer and ex < 0 and base.has(lam):
+                # expand() pushes exp(-lam d) into a denominator:
+                # c exp(-lam d)/(a + b) becomes c/(a exp(lam d) + b exp(lam d)).
+                inner = exp_decomposition(base, lam)
+                if len(inner) != 1 or any(c.has(lam) for c in inner.values()):
+                    raise ValueError(f"{factor} has {lam} in a denominator")
+                (d_in, c_in), = inner.items()
+                delay += d_in * ex
+                coeff *= c_in ** ex
             else:
                 coeff *= factor
         delay = sp.simplify(delay)

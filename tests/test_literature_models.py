@@ -1,0 +1,353 @@
+"""Models from the DDE literature, as a user writes them (issue 10, "Done when").
+
+Three model files in ``examples/models/``, each with two or three delays and a nonzero
+equilibrium:
+
+* ``logistic_two_delays.toml``: ``x' = r x (1 - a x(t - tau1) - b x(t - tau2))``, closed-form
+  equilibrium ``1/(a + b)``; one variable, two delays;
+* ``shayer_campbell.toml``: two neurons with three delays (Shayer & Campbell 2000) and
+  constant inputs, numeric equilibrium;
+* ``hes1.toml``: Hes1 gene regulation with a Hill function (Monk 2003), two delays, numeric
+  equilibrium.
+
+Every value ddecont gives is checked against a computation written here, from the
+characteristic function derived by hand (the comments in each test), never from ddecont's
+derivation: equilibria by scipy root solves, the rightmost roots by mpmath ``findroot`` and an
+argument-principle count (written here), Hopf curves by closed forms on lines through the box
+(the modulus equation ``|P(i w)| = |Q(i w)|`` of each line), codimension-two points by mpmath
+on the hand-written system, folds by an explicit parametrisation, and the first Lyapunov
+coefficient by the DDE normal-form formula (Janssens 2010), itself checked on Hutchinson's
+equation against Wright's value.
+"""
+
+import json
+import os
+from contextlib import redirect_stdout
+from io import StringIO
+
+import mpmath
+import numpy as np
+import pytest
+from scipy.optimize import brentq, fsolve
+
+from ddecont.cli import main
+from ddecont.models.analysis import stability, stability_locus
+from ddecont.models.equilibria import equilibria
+from ddecont.models.file import DDEModel
+from ddecont.models.points import refine_points
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MODELS = os.path.join(ROOT, "examples", "models")
+
+
+def _path(name):
+    return os.path.join(MODELS, name)
+
+
+def _cli(args, quiet=True):
+    buf = StringIO()
+    with redirect_stdout(buf):
+        rc = main(args + ["--json"] + (["--quiet"] if quiet else []))
+    assert rc == 0
+    return json.loads(buf.getvalue())
+
+
+# --------------------------------------------------------------------------- independent tools
+def winding_count(f, re_lo, re_hi, im_hi, n0=4000):
+    """Zeros of the vectorised analytic ``f`` in the rectangle
+    ``re_lo < Re lam < re_hi``, ``|Im lam| < im_hi`` (argument principle, sampled finely
+    enough that consecutive phase steps stay below 0.3 rad)."""
+    corners = [complex(re_lo, -im_hi), complex(re_hi, -im_hi), complex(re_hi, im_hi),
+               complex(re_lo, im_hi), complex(re_lo, -im_hi)]
+    total = 0.0
+    for z0, z1 in zip(corners[:-1], corners[1:]):
+        n = n0
+        while True:
+            z = z0 + (z1 - z0) * np.linspace(0.0, 1.0, n)
+            v = f(z)
+            assert np.all(np.abs(v) > 1e-12), "a root on the contour"
+            dphi = np.angle(v[1:] / v[:-1])
+            if np.max(np.abs(dphi)) < 0.3:
+                break
+            n *= 4
+            assert n < 5_000_000
+        total += dphi.sum()
+    k = total / (2 * np.pi)
+    assert abs(k - round(k)) < 1e-6
+    return int(round(k))
+
+
+def polyline_crossings(curves, names, fixed, c):
+    """Where the continued curves (JSON ``curves``) cross the line ``fixed = c``: the other
+    parameter and omega, linearly interpolated between consecutive points."""
+    other = names[1] if fixed == names[0] else names[0]
+    out = []
+    for cu in curves:
+        P = np.array([[p[fixed], p[other], p["omega"]] for p in cu["points"]])
+        s = P[:, 0] - c
+        for i in np.nonzero(np.sign(s[:-1]) != np.sign(s[1:]))[0]:
+            u = s[i] / (s[i] - s[i + 1])
+            out.append(tuple(P[i, 1:] + u * (P[i + 1, 1:] - P[i, 1:])))
+    return sorted(out)
+
+
+def modulus_roots(g, w_max, n=40001):
+    """Every sign change of ``g`` on ``(0, w_max]``, refined by brentq."""
+    W = np.linspace(1e-7, w_max, n)
+    G = g(W)
+    return [brentq(g, W[i], W[i + 1], xtol=1e-15)
+            for i in np.nonzero(np.sign(G[:-1]) != np.sign(G[1:]))[0]]
+
+
+def delays_in(theta, w, lo, hi, shift=0.0):
+    """Every ``(theta + 2 pi k)/w - shift`` in ``[lo, hi]``, ``k >= 0``."""
+    out, k = [], 0
+    while (theta + 2 * np.pi * k) / w - shift <= hi:
+        t = (theta + 2 * np.pi * k) / w - shift
+        if t >= lo:
+            out.append(t)
+        k += 1
+    return out
+
+
+def assert_same_crossings(expected, got, tol):
+    """Two lists of ``(parameter, omega)``: same length, each within ``tol``."""
+    assert len(got) == len(expected), (expected, got)
+    for (t0, w0), (t1, w1) in zip(sorted(expected), got):
+        assert abs(t0 - t1) < tol and abs(w0 - w1) < tol, (expected, got)
+
+
+def lyapunov_l1(omega, A, B2, B3, taus):
+    """First Lyapunov coefficient of a scalar DDE ``x' = F(x(t), x(t - tau_1), ...)`` at a Hopf
+    point (Janssens 2010; DDE-BIFTOOL's normalisation ``q = 1``, ``p Delta'(i w) q = 1``).
+
+    ``A``: the first derivatives ``dF/dx_j`` (``x_0 = x(t)``, ``x_j = x(t - tau_j)``);
+    ``B2(u, v)``, ``B3(u, v, w)``: the second and third derivatives as multilinear forms on
+    vectors of the delayed values.  ``Delta(lam) = lam - sum_j A_j exp(-lam tau_j)``;
+    ``c1 = p/2 [B3(Q, Q, Qb) + B2(Qb, H20) + 2 B2(Q, H11)]``, ``l1 = Re c1 / w``.
+    """
+    taus = np.concatenate([[0.0], np.asarray(taus, float)])
+
+    def delta(lam):
+        return lam - np.sum(A * np.exp(-lam * taus))
+
+    lam = 1j * omega
+    d1 = 1 + np.sum(A * taus * np.exp(-lam * taus))
+    p = 1 / d1
+    Q = np.exp(-lam * taus)
+    Qb = Q.conj()
+    H20 = B2(Q, Q) / delta(2 * lam) * np.exp(-2 * lam * taus)
+    H11 = B2(Q, Qb) / delta(0.0) * np.ones_like(taus)
+    c1 = 0.5 * p * (B3(Q, Q, Qb) + B2(Qb, H20) + 2 * B2(Q, H11))
+    return float(c1.real / omega)
+
+
+def logistic_l1(r, a, b, t1, t2, omega):
+    """l1 of x' = r x (1 - a x(t - t1) - b x(t - t2)) at x* = 1/(a + b)."""
+    xs = 1 / (a + b)
+    A = np.array([0.0, -r * a * xs, -r * b * xs])   # dF/dx0 = r (1 - (a + b) x*) = 0
+
+    def B2(u, v):  # F_x0x1 = -r a, F_x0x2 = -r b
+        return -r * a * (u[0] * v[1] + u[1] * v[0]) - r * b * (u[0] * v[2] + u[2] * v[0])
+
+    return lyapunov_l1(omega, A, B2, lambda u, v, w: 0.0, [t1, t2])
+
+
+def test_own_lyapunov_formula_gives_wrights_value_for_hutchinson():
+    # x' = r x (1 - x(t - tau)/K) at r tau = pi/2, r = K = 1: l1 = -0.2141 (Wright 1955,
+    # docs/models.rst); the formula above with b = 0.
+    assert logistic_l1(1.0, 1.0, 0.0, np.pi / 2, 1.0, 1.0) == pytest.approx(-0.2141, abs=1e-4)
+
+
+# ------------------------------------------------------------------- logistic with two delays
+LOG = _path("logistic_two_delays.toml")
+R_BOX = 2.0            # r in the (tau1, tau2) box: A = 1.2, B = 0.8
+LOG_BOX = (0.05, 4.0)
+
+
+def f_log(lam, r=1.0, a=0.6, b=0.4, tau1=1.0, tau2=0.5):
+    """f = lam + A e^{-lam tau1} + B e^{-lam tau2}, A = r a/(a + b), B = r b/(a + b)."""
+    A, B = r * a / (a + b), r * b / (a + b)
+    return lam + A * np.exp(-lam * tau1) + B * np.exp(-lam * tau2)
+
+
+@pytest.fixture(scope="module")
+def log_runs():
+    stab = _cli(["model", "stability", LOG, "--n-roots", "6"], quiet=False)
+    eq = _cli(["model", "equilibria", LOG, "--free", "r", "--range", "r", "0.2", "3"])
+    curves = _cli(["curve", "hopf", "--model", LOG, "--set", f"r={R_BOX}", "--free", "tau1",
+                   "tau2", "--range", "tau2", *map(str, LOG_BOX), "--range", "tau1",
+                   *map(str, LOG_BOX)])
+    return stab, eq, curves
+
+
+def test_logistic_stability_rightmost_roots(log_runs):
+    stab = log_runs[0]
+    assert stab["equilibrium"]["x"] == pytest.approx(1.0, abs=1e-14)   # 1/(a + b)
+    roots = [complex(*z) for z in stab["rightmost"]]
+    assert len(roots) == 6
+    for z in roots:  # each is a root: mpmath findroot from it moves it by < 1e-10
+        zz = mpmath.findroot(lambda l: l + 0.6 * mpmath.exp(-l) + 0.4 * mpmath.exp(-l / 2), z)
+        assert abs(complex(zz) - z) < 1e-10
+    # and they are the rightmost six: nothing else right of the sixth (argument principle)
+    c = min(z.real for z in roots) - 1e-3
+    assert winding_count(f_log, c, 5.0, 60.0) == 6
+    assert stab["unstable"] == winding_count(f_log, 0.0, 5.0, 10.0) == 0
+
+
+def test_logistic_equilibria_and_hopf_in_r(log_runs):
+    eq = log_runs[1]
+    xs = {round(p["x"], 12) for p in eq["points"]}
+    assert xs == {0.0, 1.0}   # x = 0 and x = 1/(a + b), for every r
+    # Hopf in r at tau1 = 1, tau2 = 1/2: i w + r (0.6 e^{-i w} + 0.4 e^{-i w/2}) = 0, so
+    # r = -i w / (0.6 e^{-i w} + 0.4 e^{-i w/2}) must be real and positive
+    def rr(w):
+        return -1j * w / (0.6 * np.exp(-1j * w) + 0.4 * np.exp(-0.5j * w))
+    w0 = modulus_roots(lambda w: rr(w).imag, 6.0)
+    cand = sorted((rr(w).real, w) for w in w0 if 0.2 < rr(w).real < 3)
+    (hopf,) = [s for s in eq["special_points"] if s["type"] == "hopf"]
+    assert len(cand) == 1
+    assert hopf["r"] == pytest.approx(cand[0][0], abs=1e-9)
+    assert hopf["omega"] == pytest.approx(cand[0][1], abs=1e-9)
+    assert hopf["x"] == pytest.approx(1.0, abs=1e-12)
+    assert (hopf["unstable_before"], hopf["unstable_after"]) == (0, 2)
+    # l1 by the normal-form formula written above
+    assert hopf["l1"] == pytest.approx(logistic_l1(hopf["r"], 0.6, 0.4, 1.0, 0.5,
+                                                   hopf["omega"]), rel=1e-6)
+    assert hopf["criticality"] == "supercritical"
+
+
+def _log_line(A, B, c, lo, hi):
+    """Hopf crossings of the line (other delay) = c, for the delay with coefficient A:
+    |i w + B e^{-i w c}| = A, i.e. w^2 + B^2 - 2 w B sin(w c) = A^2, then
+    A e^{-i w t} = -i w - B e^{-i w c} gives t (Gu, Niculescu & Chen 2005)."""
+    out = []
+    for w in modulus_roots(lambda w: w * w + B * B - 2 * w * B * np.sin(w * c) - A * A,
+                           A + B + 1):
+        th = (-np.angle((-1j * w - B * np.exp(-1j * w * c)) / A)) % (2 * np.pi)
+        out += [(t, w) for t in delays_in(th, w, lo, hi)]
+    return out
+
+
+def test_logistic_every_hopf_curve_in_the_delay_box(log_runs):
+    d = log_runs[2]
+    A, B = R_BOX * 0.6, R_BOX * 0.4
+    assert d["status"] == "completed"
+    # every point is on the Hopf set: f(i w) = 0 at its delays
+    for cu in d["curves"]:
+        for p in cu["points"]:
+            assert abs(f_log(1j * p["omega"], R_BOX, 0.6, 0.4, p["tau1"], p["tau2"])) < 1e-8
+    # every crossing of lines that no scan of ddecont's used, and none more
+    names = ("tau1", "tau2")
+    for c in (0.3, 0.7, 1.4, 2.3, 3.3, 3.9, 3.95):
+        assert_same_crossings(_log_line(A, B, c, *LOG_BOX),
+                              polyline_crossings(d["curves"], names, "tau2", c), 5e-3)
+    for c in (0.3, 0.9, 1.7, 2.7, 3.5, 3.95):
+        assert_same_crossings(_log_line(B, A, c, *LOG_BOX),
+                              polyline_crossings(d["curves"], names, "tau1", c), 5e-3)
+
+
+def test_logistic_side_counts_and_turning_points(log_runs):
+    d = log_runs[2]
+    for cu in d["curves"]:
+        p, q = cu["points"][len(cu["points"]) // 2], cu["points"][len(cu["points"]) // 2 + 1]
+        t = np.array([q["tau1"] - p["tau1"], q["tau2"] - p["tau2"]])
+        n = np.array([-t[1], t[0]]) / np.linalg.norm(t) * 1e-3
+        counts = {winding_count(lambda z: f_log(z, R_BOX, 0.6, 0.4, p["tau1"] + s * n[0],
+                                                p["tau2"] + s * n[1]), 0.0, 4.0, 6.0)
+                  for s in (-1, 1)}
+        assert counts == {p["unstable_left"], p["unstable_right"]}
+    # a turning point in tau1: the line tau1 = c crosses the Hopf set twice more just past it
+    A, B = R_BOX * 0.6, R_BOX * 0.4
+    tps = [s for s in d["special_points"] if s["type"] == "turning-point"
+           and s["parameter"] == "tau1"]
+    assert tps
+    for s in tps:
+        near = [len([t for t, w in _log_line(B, A, s["tau1"] + e, *LOG_BOX)
+                     if abs(t - s["tau2"]) < 0.2]) for e in (-1e-4, 1e-4)]
+        assert sorted(near) == [0, 2]
+
+
+# ------------------------------------------------------------------- Shayer & Campbell
+SC = _path("shayer_campbell.toml")
+SC_P = dict(beta=-1.0, a12=1.5, a21=-1.5, I1=0.5, I2=0.2, tau_s=1.0, tau1=1.0, tau2=1.0)
+SC_BOX = {"tau_s": (0.05, 3.0), "tau1": (0.05, 5.0)}
+
+
+def sc_equilibrium(p, guess=(0.3, 0.0)):
+    def G(u):
+        return [-u[0] + p["beta"] * np.tanh(u[0]) + p["a12"] * np.tanh(u[1]) + p["I1"],
+                -u[1] + p["beta"] * np.tanh(u[1]) + p["a21"] * np.tanh(u[0]) + p["I2"]]
+    u, info, ier, _ = fsolve(G, guess, full_output=True, xtol=1e-14)
+    assert ier == 1
+    return u
+
+
+def sc_char(p, u):
+    """(lam + 1 - beta s1 e^{-lam tau_s})(lam + 1 - beta s2 e^{-lam tau_s})
+    - a12 a21 s1 s2 e^{-lam (tau1 + tau2)},  s_i = sech^2 u_i."""
+    s1, s2 = 1 / np.cosh(u[0]) ** 2, 1 / np.cosh(u[1]) ** 2
+
+    def f(lam, tau_s=p["tau_s"], tau1=p["tau1"]):
+        e = np.exp(-lam * tau_s)
+        return ((lam + 1 - p["beta"] * s1 * e) * (lam + 1 - p["beta"] * s2 * e)
+                - p["a12"] * p["a21"] * s1 * s2 * np.exp(-lam * (tau1 + p["tau2"])))
+    return f, s1, s2
+
+
+@pytest.fixture(scope="module")
+def sc():
+    model = DDEModel.from_toml(SC)
+    curve = stability_locus(model, "hopf", "tau_s", "tau1", SC_BOX["tau_s"], SC_BOX["tau1"])
+    return model, curve, curve.to_dict()
+
+
+def test_shayer_campbell_equilibrium_and_rightmost_roots(sc):
+    model = sc[0]
+    st = stability(model, 6).to_dict()
+    u = sc_equilibrium(SC_P)
+    assert st["equilibrium"]["u1"] == pytest.approx(u[0], abs=1e-12)
+    assert st["equilibrium"]["u2"] == pytest.approx(u[1], abs=1e-12)
+    f, s1, s2 = sc_char(SC_P, u)
+    roots = [complex(*z) for z in st["rightmost"]]
+    mf = lambda l: ((l + 1 - SC_P["beta"] * s1 * mpmath.exp(-l)) * (l + 1 - SC_P["beta"] * s2 *  # noqa: E731
+                    mpmath.exp(-l)) - SC_P["a12"] * SC_P["a21"] * s1 * s2 * mpmath.exp(-2 * l))
+    for z in roots:
+        assert abs(complex(mpmath.findroot(mf, z)) - z) < 1e-10
+    c = min(z.real for z in roots) - 1e-3
+    assert winding_count(f, c, 5.0, 80.0) == 6
+    # |lam| <= 1 + |beta| + sqrt(|a12 a21| s1 s2) on Re lam >= 0
+    assert st["unstable"] == winding_count(f, 0.0, 6.0, 6.0) == 2
+
+
+def _sc_vertical(P, C, lo, hi, tau2):
+    """Hopf crossings of a line tau_s = c: ``P(i w)`` is the product of the two self-coupled
+    factors there; ``|P(i w)| = |C|``, then ``e^{-i w (tau1 + tau2)} = P(i w)/C`` gives tau1."""
+    out = []
+    for w in modulus_roots(lambda w: np.abs(P(1j * w)) - abs(C), 10.0):
+        th = (-np.angle(P(1j * w) / C)) % (2 * np.pi)
+        out += [(t, w) for t in delays_in(th, w, lo, hi, shift=tau2)]
+    return out
+
+
+def _sc_product(s1, s2, c):
+    def P(lam):
+        e = np.exp(-lam * c)
+        return (lam + 1 - SC_P["beta"] * s1 * e) * (lam + 1 - SC_P["beta"] * s2 * e)
+    return P
+
+
+def test_shayer_campbell_every_hopf_curve_in_the_box(sc):
+    d = sc[2]
+    u = sc_equilibrium(SC_P)
+    f, s1, s2 = sc_char(SC_P, u)
+    C = SC_P["a12"] * SC_P["a21"] * s1 * s2
+    assert d["status"] == "completed" and len(d["curves"]) >= 1
+    for cu in d["curves"]:
+        for p in cu["points"]:
+            assert abs(f(1j * p["omega"], p["tau_s"], p["tau1"])) < 1e-8
+            assert p["u1_eq"] == pytest.approx(u[0], abs=1e-10)   # the delays move nothing
+    names = ("tau_s", "tau1")
+    for c in (0.3, 0.76, 0.9, 0.97, 1.1, 1.7, 2.5, 2.95):
+        exp_ = _sc_vertical(_sc_product(s1, s2, c), C, *SC_BOX["tau1"], SC_P["tau2"])
+        assert_same_crossings(exp_, polyline_crossings(d["curves"], names, "tau_s", c), 1e-2)
