@@ -22,6 +22,8 @@ equation against Wright's value.
 
 import json
 import os
+import subprocess
+import sys
 from contextlib import redirect_stdout
 from io import StringIO
 
@@ -351,3 +353,163 @@ def test_shayer_campbell_every_hopf_curve_in_the_box(sc):
     for c in (0.3, 0.76, 0.9, 0.97, 1.1, 1.7, 2.5, 2.95):
         exp_ = _sc_vertical(_sc_product(s1, s2, c), C, *SC_BOX["tau1"], SC_P["tau2"])
         assert_same_crossings(exp_, polyline_crossings(d["curves"], names, "tau_s", c), 1e-2)
+
+
+def test_shayer_campbell_horizontal_lines_by_brute_force_counts(sc):
+    """On lines tau1 = c the count of roots in Re lam > 0 (argument principle, 60 points in
+    tau_s) changes exactly where the continued curves cross, by 2 each time."""
+    d = sc[2]
+    u = sc_equilibrium(SC_P)
+    f, s1, s2 = sc_char(SC_P, u)
+    bound = 1 + abs(SC_P["beta"]) + np.sqrt(abs(SC_P["a12"] * SC_P["a21"]) * s1 * s2) + 0.5
+    for c in (2.3, 4.4):
+        grid = np.linspace(*SC_BOX["tau_s"], 61)
+        counts = [winding_count(lambda z, ts=ts: f(z, ts, c), 0.0, bound, bound, n0=800)
+                  for ts in grid]
+        jumps = [(grid[i], grid[i + 1]) for i in range(60) if counts[i] != counts[i + 1]]
+        assert all(abs(counts[i] - counts[i + 1]) in (0, 2) for i in range(60))
+        got = polyline_crossings(d["curves"], ("tau_s", "tau1"), "tau1", c)
+        assert len(got) == len(jumps) >= 1
+        for (a, b), (ts, w) in zip(jumps, got):
+            assert a <= ts <= b
+
+
+def _sc_mp(p, digits=30):
+    """The equilibrium (findroot at ``digits``) and the characteristic function in mpmath."""
+    mpmath.mp.dps = digits + 10
+    P = {k: mpmath.mpf(repr(v)) for k, v in p.items()}   # decimal values, as in the file
+    u1, u2 = mpmath.findroot(
+        [lambda u1, u2: -u1 + P["beta"] * mpmath.tanh(u1) + P["a12"] * mpmath.tanh(u2) + P["I1"],
+         lambda u1, u2: -u2 + P["beta"] * mpmath.tanh(u2) + P["a21"] * mpmath.tanh(u1) + P["I2"]],
+        sc_equilibrium(p).tolist())
+    s1, s2 = mpmath.sech(u1) ** 2, mpmath.sech(u2) ** 2
+
+    def D(lam, ts, t1):
+        e = mpmath.exp(-lam * ts)
+        return ((lam + 1 - P["beta"] * s1 * e) * (lam + 1 - P["beta"] * s2 * e)
+                - P["a12"] * P["a21"] * s1 * s2 * mpmath.exp(-lam * (t1 + P["tau2"])))
+    return (u1, u2), D
+
+
+def test_shayer_campbell_double_hopf_point_to_25_digits(sc):
+    model, curve, d = sc
+    pts = refine_points(model, curve, 30)
+    (dh,) = [p for p in pts if p["type"] == "double-hopf"]
+    (u1, u2), D = _sc_mp(SC_P)
+    try:
+        def eqs(ts, t1, w1, w2):
+            a, b = D(1j * w1, ts, t1), D(1j * w2, ts, t1)
+            return [a.real, a.imag, b.real, b.imag]
+        x0 = [float(dh[k]) for k in ("tau_s", "tau1", "omega1", "omega2")]
+        sol = mpmath.findroot(eqs, x0)
+        for k, v in zip(("tau_s", "tau1", "omega1", "omega2"), sol):
+            assert abs(mpmath.mpf(dh[k]) - v) < mpmath.mpf(10) ** -25, k
+        assert abs(mpmath.mpf(dh["u1_eq"]) - u1) < mpmath.mpf(10) ** -25
+    finally:
+        mpmath.mp.dps = 15
+    # the two curves through it are the two continued ones (their points are on them)
+    (spd,) = [s for s in d["special_points"] if s["type"] == "double-hopf"]
+    assert sorted(spd["curves"]) == [0, 1]
+
+
+# ------------------------------------------------------------------------------- Hes1
+HES = _path("hes1.toml")
+HES_P = dict(alpha=1.0, beta=1.0, mu=0.03, nu=0.03, p0=100.0, n=5.0, tau1=10.0, tau2=8.5)
+
+
+def hes_closed(alpha, p=HES_P):
+    """Equilibrium p* (brentq on nu p / beta = alpha / (mu (1 + (p/p0)^n))), K, and the first
+    Hopf point: (mu^2 + w^2)(nu^2 + w^2) = K^2, e^{-i w T} = -(i w + mu)(i w + nu)/K,
+    T = tau1 + tau2 (the smallest positive)."""
+    mu, nu, beta, p0, n = p["mu"], p["nu"], p["beta"], p["p0"], p["n"]
+    ps = brentq(lambda x: nu * x / beta - alpha / (mu * (1 + (x / p0) ** n)), 1e-9, 1e6,
+                xtol=1e-14)
+    x = ps / p0
+    K = alpha * beta * n * x ** (n - 1) / (p0 * (1 + x ** n) ** 2)
+    w2 = (-(mu ** 2 + nu ** 2) + np.sqrt((mu ** 2 - nu ** 2) ** 2 + 4 * K ** 2)) / 2
+    w = np.sqrt(w2)
+    T = (-np.angle(-(1j * w + mu) * (1j * w + nu) / K)) % (2 * np.pi) / w
+    return ps, K, w, T
+
+
+@pytest.fixture(scope="module")
+def hes():
+    model = DDEModel.from_toml(HES)
+    curve = stability_locus(model, "hopf", "alpha", "tau1", (0.3, 5.0), (0.5, 40.0))
+    eq = equilibria(model, "alpha", (0.3, 5.0)).to_dict()
+    return model, curve.to_dict(), eq
+
+
+def test_hes1_equilibrium_and_stability(hes):
+    st = stability(hes[0], 4).to_dict()
+    ps, K, w, T = hes_closed(1.0)
+    assert st["equilibrium"]["p"] == pytest.approx(ps, rel=1e-12)
+    assert st["equilibrium"]["m"] == pytest.approx(HES_P["nu"] * ps / HES_P["beta"], rel=1e-12)
+    # tau1 + tau2 = 18.5 > T = 18.25: just past the first Hopf point, two roots unstable
+    assert T < 18.5 < T + 2 * np.pi / w
+    f = lambda z: (z + 0.03) ** 2 + K * np.exp(-z * 18.5)  # noqa: E731
+    assert st["unstable"] == winding_count(f, 0.0, 1.0, 1.0) == 2
+    for z in st["rightmost"]:
+        assert abs(f(complex(*z))) < 1e-12
+
+
+def test_hes1_hopf_curve_in_alpha_tau1_is_the_closed_form(hes):
+    d = hes[1]
+    assert d["status"] == "completed" and len(d["curves"]) == 1   # T_1 - tau2 > 40 here
+    for p in d["curves"][0]["points"]:
+        ps, K, w, T = hes_closed(p["alpha"])
+        assert p["tau1"] == pytest.approx(T - HES_P["tau2"], abs=1e-7)
+        assert p["omega"] == pytest.approx(w, abs=1e-10)
+        assert p["p_eq"] == pytest.approx(ps, rel=1e-10)
+        assert (p["unstable_left"], p["unstable_right"]) in {(0, 2), (2, 0)}
+    alphas = [p["alpha"] for p in d["curves"][0]["points"]]
+    assert min(alphas) == pytest.approx(0.3, abs=1e-9) and max(alphas) == pytest.approx(5, abs=1e-9)
+
+
+def test_hes1_equilibrium_branch_hopf_point(hes):
+    eq = hes[2]
+    (h,) = [s for s in eq["special_points"] if s["type"] == "hopf"]
+    a_h = brentq(lambda a: hes_closed(a)[3] - 18.5, 0.3, 5.0, xtol=1e-14)
+    assert h["alpha"] == pytest.approx(a_h, abs=1e-8)
+    assert h["omega"] == pytest.approx(hes_closed(a_h)[2], abs=1e-10)
+    assert sorted((h["unstable_before"], h["unstable_after"])) == [0, 2]
+
+
+def test_shayer_campbell_folds_of_the_equilibria_in_I1():
+    """With self-excitation beta = 2 the equilibria fold (multistability, Shayer & Campbell
+    Sec. 3).  Independent: the equilibrium set is the graph I1(u2) with
+    u1 = atanh((u2 - beta tanh u2 - I2)/a21), I1 = u1 - beta tanh u1 - a12 tanh u2; its folds
+    are the critical points of I1(u2)."""
+    p = dict(SC_P, beta=2.0)
+    # in a process of its own, as a user runs it: without a closed-form equilibrium sympy's
+    # solve runs for its whole timeout in a thread that cannot be stopped (see the report)
+    out = subprocess.run([sys.executable, "-m", "ddecont", "model", "equilibria", SC, "--free",
+                          "I1", "--range", "I1", "-2", "2", "--set", "beta=2", "--json",
+                          "--quiet"], capture_output=True, text=True, timeout=300,
+                         env=dict(os.environ, PYTHONPATH=ROOT), check=True)
+    res = json.loads(out.stdout)
+    b, a12, a21, I2 = p["beta"], p["a12"], p["a21"], p["I2"]
+
+    def parts(u2):
+        q = (u2 - b * np.tanh(u2) - I2) / a21
+        u1 = np.arctanh(q)
+        du1 = (1 - b / np.cosh(u2) ** 2) / a21 / (1 - q * q)
+        return u1, u1 - b * np.tanh(u1) - a12 * np.tanh(u2), \
+            du1 * (1 - b / np.cosh(u1) ** 2) - a12 / np.cosh(u2) ** 2
+    U = np.linspace(-6, 6, 200001)
+    q = (U - b * np.tanh(U) - I2) / a21
+    U = U[np.abs(q) < 1 - 1e-12]
+    folds = []
+    dI = parts(U)[2]
+    for i in np.nonzero((np.sign(dI[:-1]) != np.sign(dI[1:])) & (np.diff(U) < 1e-3))[0]:
+        z = brentq(lambda v: parts(v)[2], U[i], U[i + 1], xtol=1e-15)
+        u1, I1, _ = parts(z)
+        if -2 < I1 < 2:
+            folds.append((I1, u1, z))
+    got = sorted((s["I1"], s["u1"], s["u2"]) for s in res["special_points"] if s["type"] == "fold")
+    assert len(got) == len(folds) == 4
+    for e, g in zip(sorted(folds), got):
+        assert np.allclose(e, g, atol=1e-8), (e, g)
+    for pt in res["points"][::7]:   # every branch point solves the equilibrium equations
+        u1, I1, _ = parts(pt["u2"])
+        assert pt["I1"] == pytest.approx(I1, abs=1e-8) and pt["u1"] == pytest.approx(u1, abs=1e-8)
