@@ -513,3 +513,127 @@ def test_shayer_campbell_folds_of_the_equilibria_in_I1():
     for pt in res["points"][::7]:   # every branch point solves the equilibrium equations
         u1, I1, _ = parts(pt["u2"])
         assert pt["I1"] == pytest.approx(I1, abs=1e-8) and pt["u1"] == pytest.approx(u1, abs=1e-8)
+
+
+def _simulate_logistic(r, t_end=240.0, n=80, a=0.6, b=0.4):
+    """x' = r x (1 - a x(t - 1) - b x(t - 1/2)), RK4 with step 1/n (both delays on the grid;
+    the half-step delayed values by the 4-point midpoint rule), history x = 1.1."""
+    h, N1, N2 = 1.0 / n, n, n // 2
+    steps = int(round(t_end / h))
+    x = np.full(steps + N1 + 3, 1.1)
+    o = N1 + 2                                # x[o + j] = x(j h)
+
+    def F(v, d1, d2):
+        return r * v * (1 - a * d1 - b * d2)
+
+    def mid(k):                               # x((k + 1/2) h)
+        return (-x[k - 1] + 9 * x[k] + 9 * x[k + 1] - x[k + 2]) / 16
+    for j in range(steps):
+        i = o + j
+        k1 = F(x[i], x[i - N1], x[i - N2])
+        m1, m2 = mid(i - N1), mid(i - N2)
+        k2 = F(x[i] + 0.5 * h * k1, m1, m2)
+        k3 = F(x[i] + 0.5 * h * k2, m1, m2)
+        k4 = F(x[i] + h * k3, x[i + 1 - N1], x[i + 1 - N2])
+        x[i + 1] = x[i] + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return np.arange(steps + 1) * h, x[o:]
+
+
+def test_logistic_normal_form_and_orbits_against_simulation():
+    nf = _cli(["model", "normal-form", LOG, "--free", "r", "--omega", "2", "--dmu", "0.01"],
+              quiet=False)
+    r_h, w = nf["hopf"]["r"], nf["omega"]
+    assert nf["l1"] == pytest.approx(logistic_l1(r_h, 0.6, 0.4, 1.0, 0.5, w), rel=1e-8)
+    # d lam / d r = -f_r / f_lam at lam = i w, by hand: f_r = -i w / r,
+    # f_lam = 1 - r (a tau1 e^{-i w tau1} + b tau2 e^{-i w tau2})/(a + b)
+    flam = 1 - r_h * (0.6 * np.exp(-1j * w) + 0.4 * 0.5 * np.exp(-0.5j * w))
+    dl = (1j * w / r_h) / flam
+    assert complex(*nf["orbit_estimate"]["lam_prime"]) == pytest.approx(dl, abs=1e-10)
+    orb = _cli(["model", "orbits", LOG, "--free", "r", "--range", "r", "2", "2.6",
+                "--max-steps", "10"], quiet=False)
+    pts = orb["points"]
+    assert orb["start"]["period"] == pytest.approx(2 * np.pi / w, rel=1e-12)
+    # near onset: max - min = 4 |z|, |z|^2 = -(r - r_h) Re lam'(r_h) / (l1 w)
+    for p in pts[:3]:
+        pred = 4 * np.sqrt((p["r"] - r_h) * dl.real / (-nf["l1"] * w))
+        assert p["amplitude"]["x"] == pytest.approx(pred, rel=0.02)
+        assert p["stable"]            # supercritical: the small orbits are stable
+    # far from onset: the orbit a simulation converges to (written here)
+    p = pts[-1]
+    assert p["amplitude"]["x"] > 1.0
+    t, x = _simulate_logistic(p["r"])
+    tail = t > 150
+    up = np.nonzero((x[:-1] < 1) & (x[1:] >= 1) & tail[:-1])[0]
+    tc = t[up] + (1 - x[up]) / (x[up + 1] - x[up]) * (t[1] - t[0])
+    assert np.mean(np.diff(tc)) == pytest.approx(p["period"], rel=1e-4)
+    assert np.ptp(x[tail]) == pytest.approx(p["amplitude"]["x"], rel=1e-3)
+
+
+def _sc_det_parts(u1, u2, b, a12, a21):
+    """det J of the equilibrium equations (J = [[-1 + b s1, a12 s2], [a21 s1, -1 + b s2]],
+    s_i = sech^2 u_i) and its gradient in (u1, u2)."""
+    s1, s2 = 1 / np.cosh(u1) ** 2, 1 / np.cosh(u2) ** 2
+    ds1, ds2 = -2 * s1 * np.tanh(u1), -2 * s2 * np.tanh(u2)
+    det = (1 - b * s1) * (1 - b * s2) - a12 * a21 * s1 * s2
+    grad = np.array([-b * ds1 * (1 - b * s2) - a12 * a21 * ds1 * s2,
+                     -b * ds2 * (1 - b * s1) - a12 * a21 * s1 * ds2])
+    return det, grad, s1, s2
+
+
+def _sc_line_folds(c, fixed, b, a12, a21, lo=-2.0, hi=2.0):
+    """Folds on the line I2 = c (``fixed="I2"``) or I1 = c: along the line the equilibria are
+    the graph u2 -> (u1 = atanh((u2 - b tanh u2 - c)/a21), I1 = u1 - b tanh u1 - a12 tanh u2)
+    (and symmetrically), and the folds are its critical points."""
+    ka, kb = (a21, a12) if fixed == "I2" else (a12, a21)
+
+    def parts(v):
+        q = (v - b * np.tanh(v) - c) / ka
+        w = np.arctanh(q)
+        dw = (1 - b / np.cosh(v) ** 2) / ka / (1 - q * q)
+        return w - b * np.tanh(w) - kb * np.tanh(v), dw * (1 - b / np.cosh(w) ** 2) \
+            - kb / np.cosh(v) ** 2
+    V = np.linspace(-8, 8, 160001)
+    V = V[np.abs((V - b * np.tanh(V) - c) / ka) < 1 - 1e-12]
+    dI = parts(V)[1]
+    out = []
+    for i in np.nonzero((np.sign(dI[:-1]) != np.sign(dI[1:])) & (np.diff(V) < 1e-3))[0]:
+        z = brentq(lambda v: parts(v)[1], V[i], V[i + 1], xtol=1e-15)
+        if lo < parts(z)[0] < hi:
+            out.append(parts(z)[0])
+    return sorted(out)
+
+
+def test_shayer_campbell_fold_curves_cusps_and_bogdanov_takens(sc):
+    model = sc[0]
+    b, a12, a21 = 2.0, SC_P["a12"], SC_P["a21"]
+    d = stability_locus(model, "fold", "I1", "I2", (-2.0, 2.0), (-2.0, 2.0),
+                        fixed={"beta": b}).to_dict()
+    assert d["status"] == "completed"
+    for cu in d["curves"]:
+        for p in cu["points"]:
+            u1, u2 = p["u1_eq"], p["u2_eq"]
+            assert abs(_sc_det_parts(u1, u2, b, a12, a21)[0]) < 1e-9
+            assert p["I1"] == pytest.approx(u1 - b * np.tanh(u1) - a12 * np.tanh(u2), abs=1e-9)
+            assert p["I2"] == pytest.approx(u2 - b * np.tanh(u2) - a21 * np.tanh(u1), abs=1e-9)
+    names = ("I1", "I2")
+    for fixed in names:
+        for c in (-1.7, -1.1, -0.95, -0.5, 0.3, 0.9, 1.5):
+            got = [g[0] for g in polyline_crossings(
+                [{"points": [dict(q, omega=0.0) for q in cu["points"]]} for cu in d["curves"]],
+                names, fixed, c)]
+            exp_ = _sc_line_folds(c, fixed, b, a12, a21)
+            assert len(got) == len(exp_) and np.allclose(sorted(got), exp_, atol=5e-3), \
+                (fixed, c, exp_, got)
+    taus = SC_P["tau_s"], SC_P["tau1"] + SC_P["tau2"]
+    kinds = {s["type"] for s in d["special_points"]}
+    assert {"cusp", "bogdanov-takens"} <= kinds
+    for s in d["special_points"]:
+        det, grad, s1, s2 = _sc_det_parts(s["u1_eq"], s["u2_eq"], b, a12, a21)
+        assert abs(det) < 1e-10
+        if s["type"] == "cusp":       # the kernel of J is tangent to det J = 0
+            v = np.array([a12 * s2, 1 - b * s1])   # J v = 0 (first row)
+            assert abs(grad @ v) / np.linalg.norm(grad) / np.linalg.norm(v) < 1e-7
+        if s["type"] == "bogdanov-takens":   # D(0) = 0 and D'(0) = 0, D as in sc_char
+            d1 = ((1 + b * s1 * taus[0]) * (1 - b * s2) + (1 - b * s1) * (1 + b * s2 * taus[0])
+                  + a12 * a21 * s1 * s2 * taus[1])
+            assert abs(d1) < 1e-9
