@@ -637,3 +637,27 @@ def test_shayer_campbell_fold_curves_cusps_and_bogdanov_takens(sc):
             d1 = ((1 + b * s1 * taus[0]) * (1 - b * s2) + (1 - b * s1) * (1 + b * s2 * taus[0])
                   + a12 * a21 * s1 * s2 * taus[1])
             assert abs(d1) < 1e-9
+
+
+def test_logistic_turning_points_to_25_digits():
+    """``ddecont points``: a turning point of a Hopf curve in tau_j is where the line
+    tau_j = c touches the curve, a double root in omega of that line's modulus equation
+    g(w) = w^2 + A_j^2 - 2 w A_j sin(w c) - A_k^2 (mpmath, 30 digits)."""
+    d = _cli(["points", "--model", LOG, "--set", f"r={R_BOX}", "--free", "tau1", "tau2",
+              "--range", "tau1", *map(str, LOG_BOX), "--range", "tau2", *map(str, LOG_BOX)])
+    pts = d["points"]
+    assert len(pts) == 3 and all(p["type"] == "turning-point" for p in pts)
+    mpmath.mp.dps = 40
+    try:
+        A, B = mpmath.mpf(R_BOX) * mpmath.mpf("0.6"), mpmath.mpf(R_BOX) * mpmath.mpf("0.4")
+        tol = mpmath.mpf(10) ** -25
+        for p in pts:
+            w, t1, t2 = (mpmath.mpf(p[k]) for k in ("omega", "tau1", "tau2"))
+            f = 1j * w + A * mpmath.exp(-1j * w * t1) + B * mpmath.exp(-1j * w * t2)
+            assert abs(f) < tol
+            # dg/dw on the line through the point, for each delay held fixed
+            dg = [2 * w - 2 * Aj * mpmath.sin(w * c) - 2 * w * Aj * c * mpmath.cos(w * c)
+                  for Aj, c in ((B, t2), (A, t1))]
+            assert min(abs(x) for x in dg) < tol
+    finally:
+        mpmath.mp.dps = 15
