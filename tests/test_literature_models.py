@@ -312,8 +312,10 @@ def test_shayer_campbell_equilibrium_and_rightmost_roots(sc):
     assert st["equilibrium"]["u2"] == pytest.approx(u[1], abs=1e-12)
     f, s1, s2 = sc_char(SC_P, u)
     roots = [complex(*z) for z in st["rightmost"]]
-    mf = lambda l: ((l + 1 - SC_P["beta"] * s1 * mpmath.exp(-l)) * (l + 1 - SC_P["beta"] * s2 *  # noqa: E731
-                    mpmath.exp(-l)) - SC_P["a12"] * SC_P["a21"] * s1 * s2 * mpmath.exp(-2 * l))
+    def mf(lam):   # the same function in mpmath, at the defaults tau_s = 1, tau1 + tau2 = 2
+        e = mpmath.exp(-lam)
+        return ((lam + 1 - SC_P["beta"] * s1 * e) * (lam + 1 - SC_P["beta"] * s2 * e)
+                - SC_P["a12"] * SC_P["a21"] * s1 * s2 * e * e)
     for z in roots:
         assert abs(complex(mpmath.findroot(mf, z)) - z) < 1e-10
     c = min(z.real for z in roots) - 1e-3
