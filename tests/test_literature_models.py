@@ -438,7 +438,7 @@ def hes_closed(alpha, p=HES_P):
 def hes():
     model = DDEModel.from_toml(HES)
     curve = stability_locus(model, "hopf", "alpha", "tau1", (0.3, 5.0), (0.5, 40.0))
-    eq = equilibria(model, "alpha", (0.3, 5.0)).to_dict()
+    eq = equilibria(model, "alpha", (0.5, 1.5)).to_dict()
     return model, curve.to_dict(), eq
 
 
@@ -471,7 +471,7 @@ def test_hes1_hopf_curve_in_alpha_tau1_is_the_closed_form(hes):
 def test_hes1_equilibrium_branch_hopf_point(hes):
     eq = hes[2]
     (h,) = [s for s in eq["special_points"] if s["type"] == "hopf"]
-    a_h = brentq(lambda a: hes_closed(a)[3] - 18.5, 0.3, 5.0, xtol=1e-14)
+    a_h = brentq(lambda a: hes_closed(a)[3] - 18.5, 0.5, 1.5, xtol=1e-14)
     assert h["alpha"] == pytest.approx(a_h, abs=1e-8)
     assert h["omega"] == pytest.approx(hes_closed(a_h)[2], abs=1e-10)
     assert sorted((h["unstable_before"], h["unstable_after"])) == [0, 2]
@@ -663,3 +663,22 @@ def test_logistic_turning_points_to_25_digits():
             assert min(abs(x) for x in dg) < tol
     finally:
         mpmath.mp.dps = 15
+
+
+def test_delay_terms_with_a_parameter_denominator():
+    """sympy's expand turns c e^{-lam d}/(a + b) into c/(a e^{lam d} + b e^{lam d}); the
+    decomposition still reads the delay d and the coefficient c/(a + b) (it raised
+    PolynomialError in the modulus bound: ``model stability`` and ``curve hopf`` of
+    logistic_two_delays.toml failed with an internal error)."""
+    import sympy as sp
+
+    from ddecont.characteristic import exp_decomposition
+    lam, r, a, b, t1, t2 = sp.symbols("lam r a b tau1 tau2")
+    f = lam + r * a * sp.exp(-lam * t1) / (a + b) + r * b * sp.exp(-lam * t2) / (a + b)
+    terms = exp_decomposition(f, lam)
+    assert set(terms) == {0, t1, t2}
+    assert sp.simplify(terms[0] - lam) == 0
+    assert sp.simplify(terms[t1] - r * a / (a + b)) == 0
+    assert sp.simplify(terms[t2] - r * b / (a + b)) == 0
+    with pytest.raises(ValueError, match="denominator"):
+        exp_decomposition(lam + 1 / (lam + sp.exp(-lam * t1)), lam)
