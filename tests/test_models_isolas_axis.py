@@ -11,7 +11,7 @@ import numpy as np
 
 import ddecont.models.curves as mc
 from ddecont.bifurcation.curve_search import batch_counts
-from ddecont.models.analysis import _Systems
+from ddecont.models.analysis import ModelSystems
 from ddecont.models.file import DDEModel
 
 TWO_DELAYS = """
@@ -22,7 +22,7 @@ equations = ["-a*x(t - t1) - b*x(t - t2)"]
 
 
 def test_a_point_on_the_fold_line_has_no_side_count():
-    S = _Systems(DDEModel.from_string(TWO_DELAYS), "a", "b", {})
+    S = ModelSystems(DDEModel.from_string(TWO_DELAYS), "a", "b", {})
     on, off = S.point(-2.0, 2.0), S.point(-2.0, 1.9)
     with_axis = batch_counts(S.cf, [on, off, None])
     assert with_axis[1] is not None and with_axis[2] is None

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import ddecont.models.curves as mc
-from ddecont.models.analysis import _Systems
+from ddecont.models.analysis import ModelSystems
 from ddecont.models.file import DDEModel
 
 HAYES = """
@@ -29,7 +29,7 @@ def tau_k(b, k):
 
 def test_every_hopf_point_on_a_delay_line_is_exact():
     """On the line b = -8 (tau in [0.05, 6]) the eight Hopf points of the closed form."""
-    S = _Systems(DDEModel.from_string(HAYES), "b", "tau", {})
+    S = ModelSystems(DDEModel.from_string(HAYES), "b", "tau", {})
     b = -8.0
     want = [tau_k(b, k) for k in range(20) if 0.05 < tau_k(b, k) < 6.0]
     assert len(want) == 8

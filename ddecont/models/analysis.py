@@ -71,7 +71,7 @@ class ModelCurve(JsonResult):
         return out
 
 
-class _Systems:
+class ModelSystems:
     """Float-level defining systems of one model in the plane ``(p1, p2)``."""
 
     def __init__(self, model, p1, p2, fixed):
@@ -159,7 +159,7 @@ def stability_locus(model, kind: str, p1: str, p2: str, p1_range, p2_range=(0.0,
                           progress=progress, resume=resume, model_hash=model_hash,
                           isolas=isolas, n_grid=n_grid)
     points, gaps = envelope(curves, n)
-    out = ModelCurve(kind, p1, p2, points, [], curves._systems.fixed, gaps)
+    out = ModelCurve(kind, p1, p2, points, [], curves.model_systems.fixed, gaps)
     out.curves = curves
     if criticality and kind == "hopf":
         from .criticality import attach_curve_criticality

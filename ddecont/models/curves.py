@@ -3,7 +3,7 @@
 Glue between a :class:`~ddecont.models.file.DDEModel` and
 :func:`ddecont.bifurcation.curve_search.search_curves`:
 
-* the defining systems are the model's (``_Systems`` of
+* the defining systems are the model's (``ModelSystems`` of
   :mod:`ddecont.models.analysis`): unknowns ``(omega, p1, p2)`` for a
   closed-form equilibrium, with the numeric equilibrium ``<x>_eq`` appended
   (and ``F(x; p) = 0``) otherwise, so that each curve keeps its own
@@ -243,14 +243,14 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     file, joins the request), and a rerun of the same request reuses them (and the
     grid check's starts) and gives the same result.
     """
-    from .analysis import _Systems, deflated_at_zero
+    from .analysis import ModelSystems, deflated_at_zero
     if kind not in ("hopf", "fold"):
         raise ModelError(f"curve kind must be 'hopf' or 'fold', got {kind!r}")
     (lo1, hi1), (lo2, hi2) = (tuple(float(v) for v in r) for r in (p1_range, p2_range))
     if not (lo1 < hi1 and lo2 < hi2) or not np.all(np.isfinite([lo1, hi1, lo2, hi2])):
         raise ModelError(f"ranges must be finite and increasing: {p1} {list(p1_range)}, "
                          f"{p2} {list(p2_range)}")
-    S = _Systems(model, p1, p2, dict(params or {}))
+    S = ModelSystems(model, p1, p2, dict(params or {}))
     box = ((lo1, hi1), (lo2, hi2))
     n_grid = 4 * (n_lines + 1) + 1 if n_grid is None else int(n_grid)
     if isolas and n_grid < 2:
@@ -286,7 +286,7 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     res = search_curves(system, kind, starts, ((p1, lo1, hi1), (p2, lo2, hi2)), cf=S.d.cf,
                         side_values=side_values, g_test=g_test, progress=progress,
                         done=done, on_curve=on_curve, more_starts=more)
-    res._systems = S
+    res.model_systems = S
     return res
 
 
@@ -352,7 +352,7 @@ def envelope(curves, n: int = 25):
     Computed by the engine (:func:`ddecont.bifurcation.envelope.deciding_view`) from the
     continued curves, each crossing refined by Newton with ``p1`` fixed.
     """
-    S = curves._systems
+    S = curves.model_systems
     p1, p2 = curves.p1, curves.p2
     (lo1, hi1), (lo2, hi2) = curves.box
     system = S.hopf() if curves.kind == "hopf" else S.fold()
