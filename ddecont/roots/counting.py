@@ -33,11 +33,11 @@ engine's names are importable from here too.
 
 from __future__ import annotations
 
-import json
 from typing import Callable
 
 import numpy as np
 
+from .._result import JsonResult, float_or_nan
 from ..errors import RootCountError
 from .contours import Contour
 from .winding import (CTOL, MAX_EVALUATIONS, MIN_DISTANCE, N_INITIAL, THETA, WindingBatch,
@@ -47,7 +47,7 @@ __all__ = ["CountResult", "count_zeros", "winding_numbers", "WindingBatch",
            "THETA", "CTOL", "MIN_DISTANCE", "N_INITIAL", "MAX_EVALUATIONS"]
 
 
-class CountResult:
+class CountResult(JsonResult):
     """Outcome of an argument-principle count.
 
     Attributes
@@ -92,18 +92,23 @@ class CountResult:
                 f"min_distance={self.min_distance:.3g}"
                 + (f", message={self.message!r}" if self.message else "") + ")")
 
-    def to_json(self) -> str:
-        return json.dumps({"count": self.count, "evaluations": self.evaluations,
-                           "min_abs_f": self.min_abs_f, "min_distance": self.min_distance,
-                           "status": self.status, "message": self.message,
-                           "suspects": [[z.real, z.imag] for z in self.suspects],
-                           "winding": self.winding,
-                           "contour": None if self.contour is None else repr(self.contour)})
+    def to_dict(self) -> dict:
+        """Plain dict: complex ``suspects`` as ``[re, im]``, the contour as its ``repr``."""
+        return {"count": self.count, "evaluations": self.evaluations,
+                "min_abs_f": self.min_abs_f, "min_distance": self.min_distance,
+                "status": self.status, "message": self.message,
+                "suspects": [[z.real, z.imag] for z in self.suspects],
+                "winding": self.winding,
+                "contour": None if self.contour is None else repr(self.contour)}
 
     @classmethod
-    def from_json(cls, text: str) -> "CountResult":
-        d = json.loads(text)
+    def from_dict(cls, d: dict) -> "CountResult":
+        """Inverse of :meth:`to_dict` (``contour`` stays its ``repr`` string; ``null`` floats
+        are ``nan``)."""
+        d = dict(d)
         d["suspects"] = [complex(x, y) for x, y in d["suspects"]]
+        for k in ("min_abs_f", "min_distance", "winding"):
+            d[k] = float_or_nan(d[k])
         return cls(**d)
 
 

@@ -21,12 +21,12 @@ multiplicities must add up to the certified count.
 
 from __future__ import annotations
 
-import json
 from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
 
+from .._result import JsonResult, float_or_nan
 from ..errors import RootCountError
 from .contours import Rectangle
 from .counting import count_zeros
@@ -40,7 +40,7 @@ NEWTON_TOL = 4e-16
 NEWTON_MAXIT = 60
 
 
-class RootResult:
+class RootResult(JsonResult):
     """Zeros located in a region.
 
     Attributes
@@ -82,19 +82,22 @@ class RootResult:
             lines.append(f"  {z.real:+.12e} {z.imag:+.12e}i  mult {m}  |f| {r:.1e}")
         return "\n".join(lines)
 
-    def to_json(self) -> str:
+    def to_dict(self) -> dict:
+        """Plain dict: ``roots`` as ``[re, im]`` pairs, ``region`` as ``[x0, x1, y0, y1]``."""
         reg = None if self.region is None else [self.region.x0, self.region.x1,
                                                 self.region.y0, self.region.y1]
-        return json.dumps({"roots": [[z.real, z.imag] for z in self.roots],
-                           "multiplicities": self.multiplicities.tolist(),
-                           "residuals": self.residuals.tolist(), "region": reg,
-                           "count": self.count, "evaluations": self.evaluations,
-                           "status": self.status, "message": self.message})
+        return {"roots": [[z.real, z.imag] for z in self.roots],
+                "multiplicities": self.multiplicities.tolist(),
+                "residuals": self.residuals.tolist(), "region": reg,
+                "count": self.count, "evaluations": self.evaluations,
+                "status": self.status, "message": self.message}
 
     @classmethod
-    def from_json(cls, text: str) -> "RootResult":
-        d = json.loads(text)
+    def from_dict(cls, d: dict) -> "RootResult":
+        """Inverse of :meth:`to_dict` (a ``null`` residual is ``nan``)."""
+        d = dict(d)
         d["roots"] = [complex(x, y) for x, y in d["roots"]]
+        d["residuals"] = [float_or_nan(r) for r in d["residuals"]]
         d["region"] = None if d["region"] is None else Rectangle(*d["region"])
         return cls(**d)
 

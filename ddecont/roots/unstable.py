@@ -27,11 +27,11 @@ the rare point with a root on the axis is handed to :func:`count_unstable`.
 
 from __future__ import annotations
 
-import json
 from typing import Mapping
 
 import numpy as np
 
+from .._result import JsonResult, float_or_nan
 from ..characteristic import merge_params
 from ..errors import RootCountError
 from .contours import Circle, RightHalfDisc
@@ -52,7 +52,7 @@ NEWTON_TOL = 1e-15
 NEWTON_MAXIT = 50
 
 
-class UnstableCount:
+class UnstableCount(JsonResult):
     """Number of roots with ``Re lam > 0`` of a characteristic function.
 
     Attributes
@@ -97,20 +97,24 @@ class UnstableCount:
         return (f"UnstableCount(count={self.count}, on_axis=[{ax}], rho={self.rho:.4g}, "
                 f"status={self.status!r}, evaluations={self.evaluations})")
 
-    def to_json(self) -> str:
+    def to_dict(self) -> dict:
+        """Plain dict: each root as ``[[re, im], multiplicity]``."""
         c = lambda z: [z.real, z.imag]  # noqa: E731
-        return json.dumps({
+        return {
             "count": self.count, "on_axis": [[c(z), k] for z, k in self.on_axis],
             "rho": self.rho, "radius": self.radius, "evaluations": self.evaluations,
             "min_abs_f": self.min_abs_f, "status": self.status, "message": self.message,
             "neutral_roots_divided": [[c(z), k] for z, k in self.neutral_roots_divided],
-            "params": self.params})
+            "params": self.params}
 
     @classmethod
-    def from_json(cls, text: str) -> "UnstableCount":
-        d = json.loads(text)
+    def from_dict(cls, d: dict) -> "UnstableCount":
+        """Inverse of :meth:`to_dict` (a ``null`` float is ``nan``)."""
+        d = dict(d)
         d["on_axis"] = [(complex(*z), k) for z, k in d["on_axis"]]
         d["neutral_roots_divided"] = [(complex(*z), k) for z, k in d["neutral_roots_divided"]]
+        for k in ("rho", "radius", "min_abs_f"):
+            d[k] = float_or_nan(d[k])
         return cls(**d)
 
 

@@ -10,11 +10,11 @@ needs it, and the rare point with a root on or near the axis is handed to the sc
 
 from __future__ import annotations
 
-import json
 from typing import Mapping
 
 import numpy as np
 
+from .._result import JsonResult
 from ..characteristic import merge_params
 from ..errors import RootCountError
 from .contours import RightHalfDisc
@@ -25,7 +25,13 @@ from .unstable import AXIS_TOL, SAFETY, count_in_half_disc
 __all__ = ["UnstableGrid", "count_unstable_grid"]
 
 
-class UnstableGrid:
+def _nan_array(values) -> np.ndarray:
+    """A JSON array as an ndarray; one holding ``null`` (a non-finite float) as floats with nan."""
+    a = np.asarray(values)
+    return np.asarray(values, dtype=float) if a.dtype == object else a
+
+
+class UnstableGrid(JsonResult):
     """Unstable-root counts on a parameter grid.
 
     Attributes
@@ -64,20 +70,25 @@ class UnstableGrid:
                 f"on_axis_points={len(self.on_axis)}, failed={self.n_failed}, "
                 f"evaluations={self.evaluations})")
 
-    def to_json(self) -> str:
+    def to_dict(self) -> dict:
+        """Plain dict: arrays as nested lists, ``on_axis``/``messages`` keyed by the flat index
+        as a string, each root as ``[[re, im], multiplicity]``."""
         c = lambda z: [z.real, z.imag]  # noqa: E731
-        return json.dumps({
+        return {
             "count": self.count.tolist(), "status": self.status.tolist(),
             "on_axis": {str(i): [[c(z), k] for z, k in v] for i, v in self.on_axis.items()},
             "rho": self.rho.tolist(), "evaluations": self.evaluations,
             "grid": {k: v.tolist() for k, v in self.grid.items()}, "fixed": self.fixed,
-            "messages": {str(k): v for k, v in self.messages.items()}})
+            "messages": {str(k): v for k, v in self.messages.items()}}
 
     @classmethod
-    def from_json(cls, text: str) -> "UnstableGrid":
-        d = json.loads(text)
+    def from_dict(cls, d: dict) -> "UnstableGrid":
+        """Inverse of :meth:`to_dict` (``null`` in ``rho`` or a grid is ``nan``)."""
+        d = dict(d)
         d["on_axis"] = {int(i): [(complex(*z), k) for z, k in v] for i, v in d["on_axis"].items()}
         d["messages"] = {int(k): v for k, v in d["messages"].items()}
+        d["rho"] = _nan_array(d["rho"])
+        d["grid"] = {k: _nan_array(v) for k, v in d["grid"].items()}
         return cls(**d)
 
     def plot(self, ax=None, x=None, y=None):

@@ -6,13 +6,14 @@ import json
 import os
 
 from ..._io import atomic_write
+from ..._result import JsonResult
 from .diagram_points import read_points, transition_points
 from .diagram_views import bistable_region, zoom_window
 
 __all__ = ["StabilityDiagram"]
 
 
-class StabilityDiagram:
+class StabilityDiagram(JsonResult):
     """Curves, special points, regions and simulation points of the swarm's (a, tau) diagram.
 
     Attributes
@@ -66,14 +67,6 @@ class StabilityDiagram:
     @classmethod
     def from_dict(cls, d: dict) -> "StabilityDiagram":
         return cls(d["params"], d["curves"], d.get("points", ()), d.get("timings"), d.get("errors"))
-
-    def to_json(self, **kw) -> str:
-        """JSON text (floats by ``repr``: the round trip is exact)."""
-        return json.dumps(self.to_dict(), **kw)
-
-    @classmethod
-    def from_json(cls, text: str) -> "StabilityDiagram":
-        return cls.from_dict(json.loads(text))
 
     def save(self, path) -> None:
         """Write ``to_json()`` to ``path`` atomically."""

@@ -7,11 +7,11 @@ with ``to_dict()`` (the JSON contract of ``ddecont derive --json``),
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 
 import sympy as sp
 
+from ..._result import JsonResult
 from .characteristic import FAMILIES, symbolic_family
 
 __all__ = ["DerivedFamily", "derive", "DEFAULT_FAMILY"]
@@ -21,7 +21,7 @@ DEFAULT_FAMILY = {"ring": "first-harmonic", "rotating": "nonhomogeneous"}
 
 
 @dataclass
-class DerivedFamily:
+class DerivedFamily(JsonResult):
     """A characteristic function with its neutral roots and, for the rotating state, Eqs. (8)-(9).
 
     Attributes
@@ -36,6 +36,8 @@ class DerivedFamily:
     reduced : sympy.Expr
         The function the numerics use (rotating state: ``R`` eliminated).
     """
+
+    json_indent = 2
 
     state: str
     family: str
@@ -67,8 +69,22 @@ class DerivedFamily:
             out["equations"] = [sympify_safe(e.lhs - e.rhs) for e in self.equations]
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2)
+    @classmethod
+    def from_dict(cls, d: dict) -> "DerivedFamily":
+        """The family that ``d`` (a :meth:`to_dict`) names, derived again (or read from the cache).
+
+        The expression strings are never parsed (``sympify`` evaluates its input): the family is
+        re-derived from ``state`` and ``family``, and ``d`` must equal its :meth:`to_dict`, else
+        ``ValueError``.
+        """
+        try:
+            state, family = d["state"], d["family"]
+        except (KeyError, TypeError):
+            raise ValueError("a derived family needs 'state' and 'family'") from None
+        out = derive(state, family)
+        if out.to_dict() != d:
+            raise ValueError(f"the {state} state's {family} family does not derive to this record")
+        return out
 
     def text(self) -> str:
         lines = [f"{self.state} state, {self.family}: {FAMILIES[(self.state, self.family)]}",

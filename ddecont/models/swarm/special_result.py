@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import json
+from ..._result import JsonResult
 
 __all__ = ["SpecialPoints"]
 
 
-class SpecialPoints:
+class SpecialPoints(JsonResult):
     """Verified special points of the swarm's diagram.
 
     Attributes
@@ -48,16 +48,9 @@ class SpecialPoints:
         return to_jsonable({"points": self.points, "params": self.params, "digits": self.digits,
                             "info": self.info})
 
-    def to_json(self, **kw) -> str:
-        return json.dumps(self.to_dict(), **kw)
-
     @classmethod
     def from_dict(cls, d: dict) -> "SpecialPoints":
         return cls(d["points"], d["params"], d["digits"], d.get("info"))
-
-    @classmethod
-    def from_json(cls, text: str) -> "SpecialPoints":
-        return cls.from_dict(json.loads(text))
 
     def __repr__(self):
         items = ", ".join(f"{p['type']}@a={p['a'][:10]}" + ("" if p["verified"] else "(unverified)")

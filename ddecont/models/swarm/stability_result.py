@@ -16,7 +16,6 @@ state; ``null`` where absent), ``m, alpha, beta, branch``.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 
@@ -41,7 +40,7 @@ def _fmt(z):
 
 
 @dataclass
-class FamilyStability:
+class FamilyStability(JsonResult):
     """Verdict of one family of characteristic roots.
 
     Attributes
@@ -81,13 +80,15 @@ class FamilyStability:
                 "neutral_roots": list(self.neutral_roots), "decides": bool(self.decides)}
 
     @classmethod
-    def from_dict(cls, name: str, d: dict) -> "FamilyStability":
+    def from_dict(cls, d: dict, name: str = "") -> "FamilyStability":
+        """Inverse of :meth:`to_dict`; the ``name`` is the key of ``d`` in its result's
+        ``families``."""
         return cls(name, d["description"], d["equation"], d["unstable"],
                    [_zc(z) for z in d["on_axis"]], _zc(d["rightmost"]), d["status"], d["method"],
                    d["neutral_roots"], d["decides"])
 
 
-class StabilityResult:
+class StabilityResult(JsonResult):
     """Linear stability of one state at one parameter point.
 
     Attributes
@@ -109,6 +110,8 @@ class StabilityResult:
         Rotating state (Eqs. 8-9).
     reason : str
     """
+
+    json_indent = 2  # the layout of ``ddecont stability --out``
 
     def __init__(self, state, stable, marginal, unstable, rightmost, families, params, branch,
                  Omega, R, reason):
@@ -175,13 +178,10 @@ class StabilityResult:
                 "Omega": self.Omega, "R": self.R,
                 "families": {k: f.to_dict() for k, f in self.families.items()}}
 
-    def to_json(self) -> str:
-        return json.dumps(self.to_dict(), indent=2)
-
     @classmethod
-    def from_json(cls, text: str) -> "StabilityResult":
-        d = json.loads(text)
-        fams = {k: FamilyStability.from_dict(k, v) for k, v in d["families"].items()}
+    def from_dict(cls, d: dict) -> "StabilityResult":
+        """Inverse of :meth:`to_dict`."""
+        fams = {k: FamilyStability.from_dict(v, k) for k, v in d["families"].items()}
         params = {k: d[k] for k in ("a", "tau", "m", "alpha", "beta")}
         return cls(d["state"], d["stable"], d["marginal"], d["unstable"], _zc(d["rightmost"]),
                    fams, params, d["branch"], d["Omega"], d["R"], d["reason"])
@@ -265,10 +265,9 @@ class StabilityMap(JsonResult):
                             for row in self.Omega]
         return out
 
-
     @classmethod
-    def from_json(cls, text: str) -> "StabilityMap":
-        d = json.loads(text)
+    def from_dict(cls, d: dict) -> "StabilityMap":
+        """Inverse of :meth:`to_dict` (``null`` counts are ``-1``, a ``null`` Omega ``nan``)."""
         und = lambda g: [[-1 if x is None else x for x in row] for row in g]  # noqa: E731
         Om = d.get("Omega")
         if Om is not None:
