@@ -99,7 +99,8 @@ class CountResult(JsonResult):
                 "status": self.status, "message": self.message,
                 "suspects": [[z.real, z.imag] for z in self.suspects],
                 "winding": self.winding,
-                "contour": None if self.contour is None else repr(self.contour)}
+                "contour": (self.contour if self.contour is None or isinstance(self.contour, str)
+                            else repr(self.contour))}
 
     @classmethod
     def from_dict(cls, d: dict) -> "CountResult":
