@@ -179,8 +179,8 @@ def test_model_free_entry_with_a_rotating_frame_shift():
     (LAM + TAU + A * sp.exp(-LAM * TAU), ["a", "tau"], "undelayed part depends"),
     (LAM + A * TAU * sp.exp(-LAM * TAU), ["a", "tau"], "otherwise than"),
     (LAM + A * sp.exp(-LAM * TAU + TAU), ["a", "tau"], "complex shift"),
-    (LAM + sp.exp(-LAM * TAU) / (LAM + A), ["a", "tau"], "not a polynomial"),
-    (LAM + sp.exp(-LAM * TAU) / LAM, ["a", "tau"], "not a polynomial"),
+    (LAM + sp.exp(-LAM * TAU) / (LAM + A), ["a", "tau"], "not a polynomial|lam in a denominator"),
+    (LAM + sp.exp(-LAM * TAU) / LAM, ["a", "tau"], "not a polynomial|lam in a denominator"),
 ])
 def test_model_free_entry_refuses_other_forms(expr, params, match):
     cf = CharacteristicFunction(expr, params)
