@@ -42,7 +42,8 @@ def test_double_hopf_closed_form(setup):
     for w in p.omegas:  # both pairs on the imaginary axis
         assert abs(complex(cf(1j * w, a=p.values["a"], b=p.values["b"]))) < 1e-10
     assert p.residual < 1e-10
-    assert "double_hopf" == p.to_dict()["kind"]
+    assert "double-hopf" == p.to_dict()["kind"]
+    assert type(p).from_json(p.to_json()).to_dict() == p.to_dict()
 
 
 def test_no_self_crossing_double_hopf(setup):

@@ -84,10 +84,6 @@ NOT_RESULTS = {
     "ddecont.models.swarm.states.RingState": "a state's description, not a result",
     "ddecont.models.swarm.states.RotatingState": "a state's description, not a result",
     "ddecont.bifurcation.curve_result.BifurcationCurve": "a part of a result (CurveSet.curves)",
-    "ddecont.models.swarm.finite_n_curves.FiniteNTransition":
-        "a result not yet on the base (file outside the protocol helper's row)",
-    "ddecont.bifurcation.double_hopf.DoubleHopfPoint":
-        "a result not yet on the base (file outside the protocol helper's row)",
 }
 
 #: On the base but still with a copy of ``from_json`` (a file outside the protocol helper's row).

@@ -266,6 +266,7 @@ def test_finite_n_ring_prediction_tends_to_mean_field_like_one_over_n():
         r = finite_n_transition("ring", A_RING, N)
         assert r.tau_mean_field == pytest.approx(tau_mf, abs=1e-7)
         assert r.counts["below"] == 0 and r.counts["above"] > 0
+        assert type(r).from_json(r.to_json()).to_dict() == r.to_dict()   # the result protocol
         shifts.append(r.tau - tau_mf)
     assert shifts[0] > 0 and abs(shifts[2]) < 2e-4
     assert 8 < shifts[0] / shifts[1] < 12 and 8 < shifts[1] / shifts[2] < 12   # O(1/N)

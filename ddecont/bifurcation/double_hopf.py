@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._result import JsonResult, float_or_nan
+from ..continuation.special import SpecialKind
 from ..errors import ContinuationError
 from .systems import DefiningSystem, double_hopf_system
 
@@ -66,7 +68,7 @@ def intersect_polylines(P, Q=None, *, skip_adjacent: int = 2):
     return out
 
 
-class DoubleHopfPoint:
+class DoubleHopfPoint(JsonResult):
     """A double-Hopf point: values of every unknown and the two frequencies.
 
     Attributes
@@ -94,8 +96,15 @@ class DoubleHopfPoint:
         return f"DoubleHopfPoint({vals}, residual={self.residual:.2g})"
 
     def to_dict(self) -> dict:
-        return {"kind": "double_hopf", "values": self.values, "omegas": list(self.omegas),
-                "residual": self.residual, "segments": list(self.segments)}
+        return {"kind": str(SpecialKind.DOUBLE_HOPF), "values": self.values,
+                "omegas": list(self.omegas), "residual": self.residual,
+                "segments": list(self.segments),
+                "x": None if self.x is None else [float(v) for v in self.x]}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "DoubleHopfPoint":
+        return cls(d["values"], d["omegas"], float_or_nan(d["residual"]), d["segments"],
+                   d.get("x"))
 
 
 def _interp(points, i, u):

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..._result import JsonResult, float_or_nan
 from ..._validation import check_params
 from ...errors import DdecontError
 from ...roots.newton import newton_ratio, newton_real
@@ -46,7 +47,7 @@ _NEWTON_MAX = 60
 
 
 @dataclass
-class FiniteNTransition:
+class FiniteNTransition(JsonResult):
     """Outcome of :func:`finite_n_transition`.
 
     Attributes
@@ -104,6 +105,16 @@ class FiniteNTransition:
                 "mean_field_point": dict(self.mean_field_point), "counts": dict(self.counts),
                 "state_values": dict(self.state_values), "params": dict(self.params),
                 "note": self.note}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FiniteNTransition":
+        """Rebuild from :meth:`to_dict` (``shift`` is derived, not read)."""
+        out = {k: d[k] for k in ("state", "a", "N", "tau", "kind", "omega", "omegas",
+                                 "crossings", "tau_mean_field", "mean_field_point", "counts",
+                                 "state_values", "params", "note")}
+        for k in ("a", "tau", "omega", "tau_mean_field"):
+            out[k] = float_or_nan(out[k])
+        return cls(**out)
 
 
 def _mean_field_point(kind, a, m, alpha, beta):
