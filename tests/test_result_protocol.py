@@ -86,8 +86,8 @@ NOT_RESULTS = {
     "ddecont.bifurcation.curve_result.BifurcationCurve": "a part of a result (CurveSet.curves)",
 }
 
-#: On the base but still with a copy of ``from_json`` (a file outside the protocol helper's row).
-OWN_FROM_JSON = {"ddecont.models.swarm.curves.SwarmCurve"}
+#: Classes on the base that still write their own ``to_json``/``from_json`` (none).
+OWN_FROM_JSON: set = set()
 
 
 def _serialising_classes():

@@ -28,7 +28,6 @@ characteristic function, so no curve depends on it.
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
@@ -102,10 +101,6 @@ class SwarmCurve(JsonResult):
         return cls(d["kind"], d["params"], d.get("branches", [d.get("points", [])]),
                    d.get("special_points", []), d.get("segments", []), d.get("status", "ok"),
                    d.get("message", ""), d.get("info", {}))
-
-    @classmethod
-    def from_json(cls, text: str) -> "SwarmCurve":
-        return cls.from_dict(json.loads(text))
 
     def __repr__(self):
         n = sum(len(b) for b in self.branches)
