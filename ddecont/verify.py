@@ -25,7 +25,7 @@ from typing import Callable, Sequence
 import mpmath
 import sympy as sp
 
-from .characteristic import merge_params
+from .characteristic import derived_function, merge_params
 
 __all__ = ["MpRoot", "mp_polish_root", "Multiplicity", "root_multiplicity", "NewtonResult",
            "mp_newton", "mp_fd_jacobian"]
@@ -131,20 +131,15 @@ class Multiplicity:
         return f"Multiplicity({self.multiplicity}, coefficients=[{cs}])"
 
 
-_DERIVS: dict = {}
-
-
 def _mp_derivative(cf, j):
-    key = (id(cf), j)
-    hit = _DERIVS.get(key)
-    if hit is None or hit[0] is not cf.expr:
-        syms = [sp.Symbol(p) for p in cf.parameters]
+    """``d^j f / dlam^j`` lambdified to mpmath, built once per ``cf`` and ``j``
+    (:func:`ddecont.characteristic.derived_function`, the one derived-function cache)."""
+    def build():
         by_name = {s.name: s for s in cf.expr.free_symbols}
         syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
-        fn = sp.lambdify((cf.lam, *syms), sp.diff(cf.expr, cf.lam, j), modules="mpmath")
-        hit = (cf.expr, fn)
-        _DERIVS[key] = hit
-    return hit[1]
+        return sp.lambdify((cf.lam, *syms), sp.diff(cf.expr, cf.lam, j), modules="mpmath")
+
+    return derived_function(cf, f"mp-derivative/{j}", build)
 
 
 def root_multiplicity(cf, lam, dps: int = 30, *, max_order: int = 6, threshold=None,
