@@ -58,7 +58,7 @@ def boundary_at(loci, A, m, alpha, branch, delta=1e-6):
     crossing counting when the quartic has unstable roots at ``tau - delta``.
     """
     def count(x, dt):
-        return rot.rotating_unstable_count(A, x[1] + dt, m, alpha, branch, near=x[2])
+        return rot.side_count(A, x[1] + dt, m, alpha, branch, near=x[2])
 
     best = deciding_crossing(loci, lambda L: locus_crossings(L[1], L[3], A), 1, how="max",
                              accept=lambda i, x: bool(count(x, -delta)))

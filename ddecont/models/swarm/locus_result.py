@@ -18,6 +18,7 @@ import time
 
 import numpy as np
 
+from ...roots.polynomial import companion_roots
 from . import rotating_curves as rot
 
 __all__ = ["rotating_locus_curve", "locus_point", "double_hopf_omegas", "branch_segments",
@@ -27,9 +28,13 @@ _SPECIAL = {"turning-point", "zero-hopf", "type-change", "double-hopf", "bogdano
 
 
 def double_hopf_omegas(v) -> tuple:
-    """``([w1, w2], W)`` on the double-Hopf locus: ``w = sqrt(W)`` or None where ``W`` is not >= 0."""
+    """``([w1, w2], W)`` on the double-Hopf locus: ``w = sqrt(W)`` or None where ``W`` is not >= 0.
+
+    ``W = omega^2`` are the roots of ``c4 W^2 - c2 W + c0`` (the even part of the quartic
+    at ``lam = i omega``), by the engine's :func:`~ddecont.roots.polynomial.companion_roots`.
+    """
     c4, c2, c0 = (rot._call(k, v) for k in ("c4", "c2", "c0"))
-    W = np.roots([c4, -c2, c0])
+    W = companion_roots([c4, -c2, c0])[0]
     W = sorted(W, key=lambda z: (z.real, z.imag))
     ws = []
     for z in W:
@@ -79,8 +84,8 @@ def branch_segments(kind, k, br, m, alpha, branch, cut, delta=None):
         else:
             x = P[j]
         a, tau, Om = x
-        below = rot.rotating_unstable_count(a, tau - delta, m, alpha, branch, near=Om)
-        above = rot.rotating_unstable_count(a, tau + delta, m, alpha, branch, near=Om)
+        below = rot.side_count(a, tau - delta, m, alpha, branch, near=Om)
+        above = rot.side_count(a, tau + delta, m, alpha, branch, near=Om)
         seg = {"branch": k, "start": int(i0), "stop": int(i1), "unstable_below": below,
                "unstable_above": above,
                "stability_boundary": bool(below is not None and above is not None

@@ -41,10 +41,13 @@ from ...bifurcation import locus_system
 from ...bifurcation.envelope import line_crossings  # noqa: F401  (kept importable from here)
 from ...bifurcation.start import box_lines, continue_from_starts, scan_lines
 from ...continuation import ContinuationParameters, Event
+from ...errors import RootCountError
+from ...roots.polynomial import companion_roots, count_polynomial_unstable
 from . import conditions as cond
 from . import derivation as d
 
-__all__ = ["line_crossings", "ROTATING_LOCI", "rotating_functions", "quartic_roots", "rotating_unstable_count",
+__all__ = ["line_crossings", "ROTATING_LOCI", "rotating_functions", "quartic_roots",
+           "quartic_coefficients", "rotating_unstable_count", "side_count",
            "locus_branches", "locus_starts", "omega_for"]
 
 VARS = (d.a, d.tau, d.m, d.alpha, d.Omega)
@@ -110,10 +113,16 @@ def _grad(name, v):
     return {"a": ga, "tau": gt, "Omega": go}
 
 
-def quartic_roots(a, tau, Omega, m=1.0, alpha=1.0) -> np.ndarray:
-    """The four roots of Eq. (11)'s quartic (``numpy.roots``), on the state ``(a, tau, Omega)``."""
+def quartic_coefficients(a, tau, Omega, m=1.0, alpha=1.0) -> list:
+    """``[c4, c3, c2, c1, c0]`` of Eq. (11)'s quartic on the state ``(a, tau, Omega)``."""
     v = {"a": a, "tau": tau, "Omega": Omega, "m": m, "alpha": alpha}
-    return np.roots([_call(k, v) for k in ("c4", "c3", "c2", "c1", "c0")])
+    return [_call(k, v) for k in ("c4", "c3", "c2", "c1", "c0")]
+
+
+def quartic_roots(a, tau, Omega, m=1.0, alpha=1.0) -> np.ndarray:
+    """The four roots of Eq. (11)'s quartic on the state ``(a, tau, Omega)``: the engine's
+    companion-matrix eigenvalues (:func:`ddecont.roots.polynomial.companion_roots`)."""
+    return companion_roots(quartic_coefficients(a, tau, Omega, m, alpha))[0]
 
 
 def omega_for(a, tau, m, branch, near=None):
@@ -128,12 +137,28 @@ def omega_for(a, tau, m, branch, near=None):
 
 
 def rotating_unstable_count(a, tau, m=1.0, alpha=1.0, branch=0, near=None):
-    """Roots with ``Re lam > 0`` of the quartic at ``(a, tau)``; None where no state exists."""
+    """Roots with ``Re lam > 0`` of the quartic at ``(a, tau)``; None where no state exists.
+
+    The engine's certified polynomial count
+    (:func:`ddecont.roots.polynomial.count_polynomial_unstable`, band
+    ``|Re lam| <= 1e-10 (1 + max |lam|)`` on the axis); a count that cannot be
+    certified (a root too near the axis for the coefficients' rounding) raises
+    :class:`~ddecont.errors.RootCountError`.
+    """
     Om = omega_for(a, tau, m, branch, near)
     if Om is None or _call("R2", {"a": a, "tau": tau, "m": m, "alpha": alpha, "Omega": Om}) <= 0:
         return None
-    r = quartic_roots(a, tau, Om, m, alpha)
-    return int(np.sum(r.real > 1e-10 * max(1.0, float(np.max(np.abs(r))))))
+    return count_polynomial_unstable(quartic_coefficients(a, tau, Om, m, alpha),
+                                     axis_tol=1e-10).count
+
+
+def side_count(a, tau, m=1.0, alpha=1.0, branch=0, near=None):
+    """:func:`rotating_unstable_count` for the side counts of a locus: ``None`` where no
+    state exists *or* where the count cannot be certified (unknown, never guessed)."""
+    try:
+        return rotating_unstable_count(a, tau, m, alpha, branch, near)
+    except RootCountError:
+        return None
 
 
 _LOCUS_H = {"rotating-saddle-node": "sn", "rotating-double-hopf": "dh", "rotating-hopf": "hopf"}

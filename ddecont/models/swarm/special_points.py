@@ -39,6 +39,7 @@ from ..._validation import check_params
 from ...bifurcation.axis_check import compare_axis_roots, count_second_opinion
 from ...bifurcation.mp_refine import dedupe, refine
 from ...bifurcation.sides import curve_normal, side_counts
+from ...roots.polynomial import cluster_roots
 from . import special_roots as sr
 from . import special_systems as ss
 from .characteristic import ring_first_harmonic, rotating_homogeneous, rotating_nonhomogeneous
@@ -182,7 +183,7 @@ def _expected_rotating(spec, x, par, tol):
     roots = []
     if "c3" in conds:  # c3 = c1 = 0: m^2 lam^4 + c2 lam^2 + c0, lam = i w, W = w^2
         sq = mpmath.sqrt(mpmath.mpc(c2 ** 2 - 4 * c4 * c0))  # closed form: a double root
-        Ws = sr.cluster_roots([(c2 + sq) / (2 * c4), (c2 - sq) / (2 * c4)], tol)  # at 1:1 too
+        Ws = cluster_roots([(c2 + sq) / (2 * c4), (c2 - sq) / (2 * c4)], tol)  # at 1:1 too
         for W, k in Ws:
             if abs(mpmath.im(W)) < tol and mpmath.re(W) > -tol:
                 if abs(W) < tol:
