@@ -22,6 +22,8 @@ coefficients ``Im f(i w)`` is odd in ``w`` and is divided by ``w`` so that
   a solution with ``w1 = w2`` is not one;
 * :func:`zero_hopf_system`: ``Re f(i w) = 0``, ``Im f(i w)/w = 0``, ``g(0) = 0``;
 * :func:`bogdanov_takens_system`: ``g(0) = 0``, ``g'(0) = 0``;
+* :func:`generalized_hopf_system`: the Hopf curve and ``l1(w, p) = 0`` (Bautin), ``l1``
+  a callable evaluated at the working precision;
 
 with ``g = f / lam^k`` (``k`` the multiplicity of a neutral root at 0,
 ``g^(j)(0) = f^(k + j)(0) / (k + j)!`` by :func:`mpmath.diff`).  ``extra``
@@ -44,7 +46,7 @@ from ..verify import mp_fd_jacobian, mp_newton
 
 __all__ = ["MpSystem", "MpEquations", "hopf_curve", "fold_curve", "turning_point_system",
            "double_hopf_system", "zero_hopf_system", "bogdanov_takens_system",
-           "deflated_taylor"]
+           "generalized_hopf_system", "deflated_taylor"]
 
 
 class MpSystem:
@@ -266,6 +268,37 @@ def double_hopf_system(cf, names: Sequence[str], *, real: bool = True,
 
     eqs = ("Re f(i w1) = 0", _im_label("w1", real), "Re f(i w2) = 0",
            _im_label("w2", real)) + s.labels()
+    return MpSystem(s.order, eqs, F, J)
+
+
+def generalized_hopf_system(cf, names: Sequence[str], l1: Callable, *, real: bool = True,
+                            extra: MpEquations | None = None, order=None) -> MpSystem:
+    """Generalized-Hopf (Bautin): ``Re f(i w) = 0``, ``Im f(i w) [/w] = 0``, ``l1(w, v) = 0``.
+
+    Unknowns ``(omega, *names)`` (or ``order``), then ``extra``'s equations.  ``l1(w, values)``
+    is the first Lyapunov coefficient at the Hopf point ``lam = i w`` with the values
+    ``{name: value}`` (fixed ones included), an mpmath number at the working precision
+    (e.g. :func:`ddecont.models.normal_form.first_lyapunov` in mpmath).  The Hopf rows of
+    the Jacobian are analytic; the ``l1`` row is by central differences
+    (:func:`ddecont.verify.mp_fd_jacobian`, step ``10**(-dps/3)``).
+    """
+    s = _FSystem(cf, ("omega",), names, order, extra)
+
+    def l1_at(x, fixed):
+        (w,), vals = s.split(x, fixed)
+        return l1(w, vals)
+
+    def F(x, fixed):
+        (w,), vals = s.split(x, fixed)
+        return (s.hopf_rows(w, vals, real, 0)[0] + [l1(w, vals)]
+                + s.extra_rows(x, fixed)[0])
+
+    def J(x, fixed):
+        (w,), vals = s.split(x, fixed)
+        row = mp_fd_jacobian(lambda y: [l1_at(y, fixed)])(list(x))
+        return s.hopf_rows(w, vals, real, 0)[1] + row + s.extra_rows(x, fixed)[1]
+
+    eqs = ("Re f(i w) = 0", _im_label("w", real), "l1(w) = 0") + s.labels()
     return MpSystem(s.order, eqs, F, J)
 
 

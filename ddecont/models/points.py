@@ -11,7 +11,12 @@ of ``det = c h^k`` where there is one), ``lam = i omega``, real coefficients,
 * ``turning-point`` (in ``p1``) of a Hopf curve: ``(omega, p1, p2)``: the Hopf
   curve and ``det d(Re f, Im f/w)/d(omega, p2) = 0`` (in ``p2``, a point whose
   ``parameter`` is ``p2``: the determinant with respect to ``(omega, p1)``);
-  of a fold curve: ``(p1, p2)``: ``g(0) = 0`` and ``dg(0)/dp2 = 0``.
+  of a fold curve: ``(p1, p2)``: ``g(0) = 0`` and ``dg(0)/dp2 = 0``;
+* ``generalized-hopf`` (Bautin) of a Hopf curve: ``(omega, p1, p2)``: the Hopf curve and
+  ``l1 = 0``, the first Lyapunov coefficient
+  (:func:`ddecont.models.normal_form.first_lyapunov`) evaluated in mpmath at the working
+  precision, at the equilibrium refined there (a point where ``l1`` is undefined, e.g.
+  a resonance met by a Newton step, is reported with ``converged: false`` and why).
 
 A model whose equilibrium is not in closed form has its equilibrium
 coordinates (``x_eq``, ...) as unknowns too, with the equations
@@ -35,15 +40,15 @@ import mpmath
 import sympy as sp
 
 from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, double_hopf_system,
-                                  fold_curve, hopf_curve, turning_point_system,
-                                  zero_hopf_system)
+                                  fold_curve, generalized_hopf_system, hopf_curve,
+                                  turning_point_system, zero_hopf_system)
 from ..bifurcation.mp_refine import decimal_values, mp_str, refine
 from .parse import ModelError
 
-__all__ = ["refine_points", "equilibrium_equations"]
+__all__ = ["refine_points", "equilibrium_equations", "lyapunov_function"]
 
 #: Types with an mpmath defining system.
-_REFINED = ("bogdanov-takens", "zero-hopf", "double-hopf", "turning-point")
+_REFINED = ("bogdanov-takens", "zero-hopf", "double-hopf", "turning-point", "generalized-hopf")
 _DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
@@ -76,10 +81,28 @@ def equilibrium_equations(model) -> MpEquations | None:
                        lambda v: {n: list(g(*args(v))) for n, g in grads.items()})
 
 
-def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None, kind="hopf"):
+def lyapunov_function(model, eq_names=()):
+    """``l1(w, values)``: the first Lyapunov coefficient of ``model`` at ``lam = i w`` in
+    mpmath at the working precision (``values``: parameters, and the equilibrium
+    coordinates ``eq_names`` of a model solved numerically; otherwise the closed-form
+    equilibrium, refined at the working precision)."""
+    from .normal_form import first_lyapunov
+    variables = list(model.variables)
+
+    def l1(w, vals):
+        params = {k: v for k, v in vals.items() if k in model.parameters}
+        eq = {v: vals[n] for n, v in zip(eq_names, variables)} if eq_names else None
+        return first_lyapunov(model, params, w, eq, dps=mpmath.mp.dps - 10).mp["l1"]
+
+    return l1
+
+
+def _system(cf, typ, p1, p2, k0, extra, eq_names, turning_in=None, kind="hopf", model=None):
     """``(engine system, unknown names)`` of one special-point type on a ``kind`` curve."""
     names = [p1, p2] + list(eq_names)
-    if typ == "bogdanov-takens":
+    if typ == "generalized-hopf":
+        s = generalized_hopf_system(cf, names, lyapunov_function(model, eq_names), extra=extra)
+    elif typ == "bogdanov-takens":
         s = bogdanov_takens_system(cf, names, k0=k0, extra=extra)
     elif typ == "zero-hopf":
         s = zero_hopf_system(cf, names, k0=k0, extra=extra)
@@ -147,26 +170,54 @@ def refine_points(model, curve, digits: int = 30, exact=None) -> list:
     out = []
     for sp_ in curve.special_points:
         if sp_["type"] not in _REFINED:  # e.g. a cusp of a fold curve: reported as located
-            out.append({"type": sp_["type"], "converged": False, "digits": digits,
-                        "residual": repr(float(sp_.get("residual", float("nan")))),
-                        "message": "no mpmath system for this type; double precision",
-                        curve.p1: repr(float(sp_[curve.p1])),
-                        curve.p2: repr(float(sp_[curve.p2]))})
+            out.append(_failed(sp_, curve, digits,
+                               "no mpmath system for this type; double precision"))
             continue
-        out.append(_refine_one(d, cf, curve, sp_, digits, extra, eq_names, texts))
+        out.append(_refine_one(model, d, cf, curve, sp_, digits, extra, eq_names, texts))
     return out
 
 
-def _refine_one(d, cf, curve, sp_, digits, extra, eq_names, texts):
+def _on_hopf_curve(cf, names, x0, decimals, fixed, extra, digits):
+    """A generalized-Hopf start moved onto the Hopf curve (``l1`` is defined only there, to
+    ``first_lyapunov``'s tolerance): from ``decimals`` where the curve refined it, then
+    Newton on the Hopf curve with ``p1`` held (or, failing that, ``p2``)."""
+    x = [mpmath.mpf(decimals[n]) if decimals and n in decimals else mpmath.mpf(v)
+         for n, v in zip(names, x0)]
+    for keep in names[1:3]:
+        free = [n for n in names[1:] if n != keep]
+        system = hopf_curve(cf, free, extra=extra)
+        pos = [names.index(n) for n in system.unknowns]
+        nr = system.solve([x[i] for i in pos], {**fixed, keep: x[names.index(keep)]},
+                          digits + 10, maxiter=30)
+        if nr.converged:
+            for i, v in zip(pos, nr.x):
+                x[i] = v
+            return x
+    return x
+
+
+def _failed(sp_, curve, digits, message):
+    """The located (double-precision) point with ``converged: false`` and ``message``."""
+    return {"type": sp_["type"], "converged": False, "digits": digits,
+            "residual": repr(float(sp_.get("residual", float("nan")))), "message": message,
+            curve.p1: repr(float(sp_[curve.p1])), curve.p2: repr(float(sp_[curve.p2]))}
+
+
+def _refine_one(model, d, cf, curve, sp_, digits, extra, eq_names, texts):
     point = _point_values(sp_, d, curve, eq_names)
     k0 = sum(m for z, m in cf.neutral(point) if abs(z) < 1e-12)
     system, names = _system(cf, sp_["type"], curve.p1, curve.p2, k0, extra, eq_names,
-                            sp_.get("parameter"), getattr(curve, "kind", "hopf"))
+                            sp_.get("parameter"), getattr(curve, "kind", "hopf"), model)
     x0 = [sp_[n] if n in sp_ else point[n] for n in names]
     with mpmath.workdps(digits + 20):
         fixed = decimal_values({k: v for k, v in curve.fixed.items() if k not in names},
                                {k: v for k, v in texts.items() if k not in names})
-        r = refine(system, x0, fixed, digits, check_digits=True, maxiter=30)
+        if sp_["type"] == "generalized-hopf":
+            x0 = _on_hopf_curve(cf, names, x0, sp_.get("decimals"), fixed, extra, digits)
+        try:
+            r = refine(system, x0, fixed, digits, check_digits=True, maxiter=30)
+        except (ValueError, ArithmeticError) as exc:  # e.g. l1 undefined at a Newton step
+            return _failed(sp_, curve, digits, f"refinement failed: {exc}")
         rec = {"type": sp_["type"], "converged": r.converged, "digits": digits,
                "residual": mpmath.nstr(r.newton.residual, 5)}
         for n, v in zip(names, r.x):
