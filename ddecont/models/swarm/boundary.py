@@ -146,7 +146,8 @@ def _switch(at, lo, hi, b0, b1, turning, tau_max):
                           * (1 - 1e-6) else "locus ends (existence boundary of the state)")
         return "jump", jump, ends
     return "special", {"type": "turning-point", "a": float(tp[2][0]), "tau": float(tp[2][1]),
-                       "locus": upper["kind"], "jump": jump, "on_max_tau_line": True}, ends
+                       "locus": upper["kind"], "jump": jump, "on_max_tau_line": True,
+                       "parameter": "a"}, ends
 
 
 def _segments(points):

@@ -40,7 +40,7 @@ import sympy as sp
 from ...bifurcation import locus_system
 from ...bifurcation.envelope import line_crossings  # noqa: F401  (kept importable from here)
 from ...bifurcation.start import box_lines, continue_from_starts, scan_lines
-from ...continuation import ContinuationParameters, Event
+from ...continuation import ContinuationParameters, Event, turning_point_event
 from ...errors import RootCountError
 from ...roots.polynomial import companion_roots, count_polynomial_unstable
 from . import conditions as cond
@@ -209,7 +209,7 @@ def _events(system, kind, m, alpha, branch):
     ev = [Event("existence", lambda x: -_call("R2", system.values(x)), terminal=True),
           Event("branch-edge", lambda x: -(x[2] * x[1] - 2 * math.pi * branch)
                 * (2 * math.pi * (branch + 1) - x[2] * x[1]), terminal=True),
-          Event("turning-point", lambda x, t: t[0], uses_tangent=True)]
+          turning_point_event(0, "a")]  # data: {"parameter": "a", "coordinate": 0}
     if kind == "rotating-saddle-node":
         ev += [Event("zero-hopf", fn("dh"), classify=lambda x, t: {"with": "rotating-double-hopf",
                                                                      "double_zero_root": True}),
