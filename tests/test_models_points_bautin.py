@@ -134,3 +134,19 @@ def test_degenerate_l1_is_reported_not_converged():
     (r,) = refine_points(m, _curve("a", "b", {"tau": 1.0}, [guess]), 30)
     assert r["type"] == "generalized-hopf" and r["converged"] is False
     assert r["message"]
+
+
+def test_curve_bautin_decimals_use_the_decimal_fixed_parameters():
+    """The curve's own Bautin refinement (``curve hopf --model``'s ``decimals``) takes
+    ``tau = 1.1`` as the decimal too: right to 28 digits, not only to 16."""
+    from ddecont.models.analysis import stability_locus
+    m = DDEModel.from_string(CLOSED)
+    c = stability_locus(m, "hopf", "a", "c", (0.5, 3.0), (-2.0, 1.0)).to_dict()
+    (gh,) = [s for s in c["special_points"] if s["type"] == "generalized-hopf"]
+    assert gh["status"] == "refined"
+    with mpmath.workdps(60):
+        w, a, c_ = _reference()
+        tol = mpmath.mpf(10) ** -28
+        assert abs(mpmath.mpf(gh["decimals"]["a"]) - a) < tol
+        assert abs(mpmath.mpf(gh["decimals"]["omega"]) - w) < tol
+        assert abs(mpmath.mpf(gh["decimals"]["c"]) - c_) < tol
