@@ -37,8 +37,7 @@ import numpy as np
 from ._validation import check_finite
 from .characteristic_coefficients import CoefficientMethods
 from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
-from .characteristic_symbols import (NeutralRoot, exp_decomposition, lam_symbol,
-                                     lambdify_function)
+from .characteristic_symbols import NeutralRoot, exp_decomposition, lam_symbol, lambdify_function
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
     import sympy as sp

@@ -31,7 +31,8 @@ __all__ = ["MpRoot", "mp_polish_root", "Multiplicity", "root_multiplicity", "New
            "mp_newton", "mp_fd_jacobian"]
 
 
-def _check_dps(dps):
+def check_dps(dps) -> int:
+    """``dps`` as an int, refused (``ValueError``) unless an integer in [15, 10000]."""
     if int(dps) != dps or dps < 15 or dps > 10_000:
         raise ValueError(f"dps must be an integer in [15, 10000], got {dps!r}")
     return int(dps)
@@ -89,7 +90,7 @@ def mp_polish_root(cf, lam0, dps: int = 30, *, multiplicity: int = 1, maxiter: i
     MpRoot
         ``converged`` is False (never raised) when the iteration stalls; check it.
     """
-    dps = _check_dps(dps)
+    dps = check_dps(dps)
     if int(multiplicity) != multiplicity or multiplicity < 1:
         raise ValueError(f"multiplicity must be a positive integer, got {multiplicity!r}")
     params = merge_params(params, kw)
@@ -152,7 +153,7 @@ def root_multiplicity(cf, lam, dps: int = 30, *, max_order: int = 6, threshold=N
     gives); the default ``threshold`` is ``10**(-dps/(2 max_order))`` times
     the largest coefficient.
     """
-    dps = _check_dps(dps)
+    dps = check_dps(dps)
     with mpmath.workdps(dps):
         vals = [mpmath.mpmathify(v) for v in cf.param_values(merge_params(params, kw),
                                                              check=False)]
@@ -235,7 +236,7 @@ def mp_newton(F: Callable, J: Callable, x0: Sequence, dps: int = 30, *, maxiter:
         Not converged (``converged=False`` with a message) when the Jacobian is
         singular or the iteration limit is reached; nothing is raised.
     """
-    dps = _check_dps(dps)
+    dps = check_dps(dps)
     with mpmath.workdps(dps + 10):
         x = mpmath.matrix([mpmath.mpmathify(v) for v in x0])
         n = x.rows

@@ -40,7 +40,7 @@ def test_scaling_law(base, kind):
         assert a1 == pytest.approx(C**2 * a0, rel=1e-8) and t1 == pytest.approx(t0 / C, rel=1e-8)
     # every point of the scaled curve, mapped back, solves the original (alpha = 1) equations
     from ddecont.models.swarm.characteristic import ring_first_harmonic
-    from ddecont.models.swarm.rotating_curves import _LOCUS_H, _call
+    from ddecont.models.swarm.rotating_curves import _LOCUS_H, condition_value
     for p in c1.points[::5]:
         a, t = p["a"] / C**2, p["tau"] * C
         if kind == "ring-hopf":
@@ -50,7 +50,7 @@ def test_scaling_law(base, kind):
             assert val < 1e-9 * abs(complex(cf(1j * (w + 1), a=a, tau=t)))
         else:
             v = {"a": a, "tau": t, "Omega": p["Omega"] / C, "m": 1.0, "alpha": 1.0}
-            assert abs(_call("eq8", v)) < 1e-12 and abs(_call(_LOCUS_H[kind], v)) < 1e-11
+            assert abs(condition_value("eq8", v)) < 1e-12 and abs(condition_value(_LOCUS_H[kind], v)) < 1e-11
             if kind == "rotating-double-hopf":
                 assert [w is None for w in p["omegas"]] == [w is None for w in
                                                             _omegas(v)]

@@ -25,7 +25,7 @@ from .._result import JsonResult
 from ..bifurcation._nf_arith import Mp, determinant
 from ..bifurcation.normal_form import (HopfNormalForm, NormalFormError, amplitude_estimate,
                                        hopf_normal_form)
-from ..verify import _check_dps, mp_fd_jacobian, mp_newton
+from ..verify import check_dps, mp_fd_jacobian, mp_newton
 from .parse import ModelError
 from .taylor import taylor
 
@@ -129,7 +129,7 @@ def first_lyapunov(model, params: Mapping[str, float] | None, omega: float,
     if flipped:      # real right-hand side: -i w is the conjugate of the root i w
         omega = -mpmath.mpmathify(omega) if isinstance(omega, str) else -omega
     if dps is not None:
-        dps = _check_dps(dps)
+        dps = check_dps(dps)
     if refine is not None:
         if dps is None:
             raise ValueError("refine needs dps")

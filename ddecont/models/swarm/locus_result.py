@@ -33,7 +33,7 @@ def double_hopf_omegas(v) -> tuple:
     ``W = omega^2`` are the roots of ``c4 W^2 - c2 W + c0`` (the even part of the quartic
     at ``lam = i omega``), by the engine's :func:`~ddecont.roots.polynomial.companion_roots`.
     """
-    c4, c2, c0 = (rot._call(k, v) for k in ("c4", "c2", "c0"))
+    c4, c2, c0 = (rot.condition_value(k, v) for k in ("c4", "c2", "c0"))
     W = companion_roots([c4, -c2, c0])[0]
     W = sorted(W, key=lambda z: (z.real, z.imag))
     ws = []
@@ -63,7 +63,7 @@ def locus_point(kind, x, m, alpha) -> dict:
     if kind == "rotating-saddle-node":
         p["omega"] = 0.0
     elif kind == "rotating-hopf":
-        p["omega"] = math.sqrt(rot._call("kappa", v))
+        p["omega"] = math.sqrt(rot.condition_value("kappa", v))
     else:
         p["omegas"] = double_hopf_omegas(v)[0]
     return p
@@ -111,7 +111,7 @@ def _special(e, kind, m, alpha, k):
     elif kind == "rotating-double-hopf":
         sp["omegas"] = double_hopf_omegas(v)[0]
     elif kind == "rotating-hopf":
-        sp["omega"] = math.sqrt(rot._call("kappa", v))
+        sp["omega"] = math.sqrt(rot.condition_value("kappa", v))
     return sp
 
 

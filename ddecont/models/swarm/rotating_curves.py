@@ -102,7 +102,9 @@ def _condition_source() -> str:
     return numpy_source(table)
 
 
-def _call(name, v):
+def condition_value(name, v):
+    """The rotating-state function ``name`` (``eq8``, ``R2``, ``c0``..``c4``, ``kappa``, a
+    locus condition) at ``v = {a, tau, m, alpha, Omega}``, in double precision."""
     f = rotating_functions()[name][0]
     return float(f(v["a"], v["tau"], v["m"], v["alpha"], v["Omega"]))
 
@@ -116,7 +118,7 @@ def _grad(name, v):
 def quartic_coefficients(a, tau, Omega, m=1.0, alpha=1.0) -> list:
     """``[c4, c3, c2, c1, c0]`` of Eq. (11)'s quartic on the state ``(a, tau, Omega)``."""
     v = {"a": a, "tau": tau, "Omega": Omega, "m": m, "alpha": alpha}
-    return [_call(k, v) for k in ("c4", "c3", "c2", "c1", "c0")]
+    return [condition_value(k, v) for k in ("c4", "c3", "c2", "c1", "c0")]
 
 
 def quartic_roots(a, tau, Omega, m=1.0, alpha=1.0) -> np.ndarray:
@@ -146,7 +148,7 @@ def rotating_unstable_count(a, tau, m=1.0, alpha=1.0, branch=0, near=None):
     :class:`~ddecont.errors.RootCountError`.
     """
     Om = omega_for(a, tau, m, branch, near)
-    if Om is None or _call("R2", {"a": a, "tau": tau, "m": m, "alpha": alpha, "Omega": Om}) <= 0:
+    if Om is None or condition_value("R2", {"a": a, "tau": tau, "m": m, "alpha": alpha, "Omega": Om}) <= 0:
         return None
     return count_polynomial_unstable(quartic_coefficients(a, tau, Om, m, alpha),
                                      axis_tol=1e-10).count
@@ -165,8 +167,8 @@ _LOCUS_H = {"rotating-saddle-node": "sn", "rotating-double-hopf": "dh", "rotatin
 
 
 def _system(kind, m, alpha):
-    eqs = [(lambda v: _call("eq8", v), lambda v: _grad("eq8", v)),
-           (lambda v, h=_LOCUS_H[kind]: _call(h, v), lambda v, h=_LOCUS_H[kind]: _grad(h, v))]
+    eqs = [(lambda v: condition_value("eq8", v), lambda v: _grad("eq8", v)),
+           (lambda v, h=_LOCUS_H[kind]: condition_value(h, v), lambda v, h=_LOCUS_H[kind]: _grad(h, v))]
     return locus_system(("a", "tau", "Omega"), eqs, {"m": m, "alpha": alpha}, kind=kind)
 
 
@@ -205,8 +207,8 @@ def locus_starts(kind, a_values, tau_max, m=1.0, alpha=1.0, branch=0, n_scan=150
 def _events(system, kind, m, alpha, branch):
     """Terminal existence/branch events and the special-point test functions."""
     def fn(name):
-        return lambda x: _call(name, system.values(x))
-    ev = [Event("existence", lambda x: -_call("R2", system.values(x)), terminal=True),
+        return lambda x: condition_value(name, system.values(x))
+    ev = [Event("existence", lambda x: -condition_value("R2", system.values(x)), terminal=True),
           Event("branch-edge", lambda x: -(x[2] * x[1] - 2 * math.pi * branch)
                 * (2 * math.pi * (branch + 1) - x[2] * x[1]), terminal=True),
           turning_point_event(0, "a")]  # data: {"parameter": "a", "coordinate": 0}

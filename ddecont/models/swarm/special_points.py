@@ -22,10 +22,9 @@ and for each one
    (``r = 1e-5 max(1, a)``; four sectors at a crossing of two curves).
 
 A point failing any check is kept with ``verified: false`` and its reasons.
-
-Rotating points are for the non-homogeneous family (Eq. 11) of the primary
-branch (``Omega tau`` in ``(2 pi n, 2 pi (n + 1))``, ``n = branch``); ring points
-for the first harmonic (Eq. 6), ``omega`` in the co-rotating frame.
+Rotating points: the non-homogeneous family (Eq. 11) of the primary branch (``Omega tau`` in
+``(2 pi n, 2 pi (n + 1))``, ``n = branch``); ring points: the first harmonic (Eq. 6),
+``omega`` in the co-rotating frame.
 """
 
 from __future__ import annotations
@@ -56,7 +55,6 @@ _ORDER = ("c0", "c3", "hopf", "disc", "c2")
 OFFSET = 1e-5
 
 
-# ------------------------------------------------------------------------------ candidates
 def _vanishing_condition(h, s, p):
     """The condition other than ``h`` that vanishes at the reported point ``s``: the
     smallest distance estimate ``|c| / |grad c|`` among :data:`_ORDER`, if below
@@ -149,7 +147,6 @@ def _ring_candidates(p, progress):
     return out, [c.message] if c.message else []
 
 
-# ------------------------------------------------------------------------------ refinement
 def _system(spec):
     if spec[0] == "turning":
         return ss.rotating_turning_system(spec[1])
