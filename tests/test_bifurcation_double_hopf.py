@@ -71,3 +71,15 @@ def test_intersect_polylines_known_crossings():
     (hit,) = intersect_polylines(R)
     np.testing.assert_allclose(hit[4], [1, 1])
     assert intersect_polylines(P, P + [0, 5]) == []
+
+
+# locate_double_hopf's options (box, same-pair pre-check, point arrays, solution vector)
+def test_point_arrays_box_and_solution_vector(setup):
+    _, s, b1, b2 = setup
+    (p,) = locate_double_hopf(s, b1.points, "a", "b", s, b2.points, same_pair_rtol=1e-6)
+    np.testing.assert_allclose([p.values["a"], p.values["b"]], [0, -np.pi / 2], atol=1e-10)
+    assert p.x is not None and np.allclose(p.x, [p.values[u] for u in ("omega1", "omega2", "a", "b")])
+    inside = ((-0.1, 0.1), (-1.6, -1.5))
+    outside = ((0.5, 1.0), (-1.6, -1.5))
+    assert len(locate_double_hopf(s, b1, "a", "b", s, b2, box=inside)) == 1
+    assert locate_double_hopf(s, b1, "a", "b", s, b2, box=outside) == []

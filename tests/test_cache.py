@@ -35,15 +35,6 @@ def _closed(lam, a_, b_, t_):
     return lam**2 + a_ * lam + b_ * np.exp(-lam * t_)
 
 
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    d = tmp_path / "cache" / "ddecont"
-    monkeypatch.setenv("DDECONT_CACHE_DIR", str(d))
-    monkeypatch.delenv("DDECONT_NO_CACHE", raising=False)
-    _cache._WARNED.clear()
-    return d
-
-
 def _points(n=200, seed=1):
     rng = np.random.default_rng(seed)
     lam = rng.normal(size=n) * 3 + 1j * rng.normal(size=n) * 5

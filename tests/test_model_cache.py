@@ -31,15 +31,6 @@ MODELS = ROOT / "examples" / "models"
 SHIPPED = sorted(p.name for p in MODELS.glob("*.toml"))
 
 
-@pytest.fixture
-def cache(tmp_path, monkeypatch):
-    d = tmp_path / "cache" / "ddecont"
-    monkeypatch.setenv("DDECONT_CACHE_DIR", str(d))
-    monkeypatch.delenv("DDECONT_NO_CACHE", raising=False)
-    _cache._WARNED.clear()
-    return d
-
-
 def _points(model, n, seed):
     rng = np.random.default_rng(seed)
     return [{k: v * (1 + 0.3 * rng.uniform(-1, 1)) for k, v in model.defaults.items()}
