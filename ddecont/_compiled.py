@@ -269,12 +269,16 @@ def _parse(text, mode: str, max_length: int, what: str):
         raise GeneratedCodeError(f"{what} does not parse: {exc}") from None
 
 
-def check_expression_text(text: str, symbols, *, max_length: int = 2_000_000) -> None:
+def check_expression_text(text: str, symbols, *, max_length: int = 2_000_000,
+                          symbolic_exponents: bool = False) -> None:
     """Eager structural check of a cached sympy expression string (nothing is evaluated).
 
     Accepts numbers, the names in ``symbols`` and :data:`SYMPY_CONSTANTS`,
     arithmetic and calls of :data:`SYMPY_FUNCTIONS`.  Building the sympy
-    object is left to the safe grammar parser.
+    object is left to the safe grammar parser.  With ``symbolic_exponents``
+    an exponent may contain the names in ``symbols`` (``(x/p0)**n``: the grammar
+    accepts it, and bounds every numeric exponent inside it); a purely numeric
+    exponent is always a constant of modulus at most :data:`MAX_EXPONENT`.
 
     Raises
     ------
@@ -283,4 +287,5 @@ def check_expression_text(text: str, symbols, *, max_length: int = 2_000_000) ->
     with _no_gc():
         tree = _parse(text, "eval", max_length, "expression")
         _check_expr(tree.body, frozenset(symbols) | SYMPY_CONSTANTS, SYMPY_FUNCTIONS,
-                    f"expression {text[:40]!r}")
+                    f"expression {text[:40]!r}",
+                    frozenset(symbols) if symbolic_exponents else frozenset())

@@ -133,7 +133,7 @@ def _check_record(rec) -> None:
     need(pn is None or (type(pn) is int and 1 <= pn <= 1000), "polynomial")
     names = set(ps) | {"lam"}
     for text in [rec["expr"], *(n["value"] for n in nr), *rec["delays"]]:
-        check_expression_text(text, names, max_length=MAX_EXPRESSION)
+        check_expression_text(text, names, max_length=MAX_EXPRESSION, symbolic_exponents=True)
 
 
 class CompiledCharacteristicFunction(CharacteristicFunction):
@@ -271,7 +271,9 @@ def _from_record(rec, **kw) -> CompiledCharacteristicFunction:
     _check_record(rec)
     n = len(rec["parameters"])
     lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)]
-    fns = load_numpy_functions(rec["code"], _expected(rec), lazy=lazy)
+    # parameter-dependent exponents ((p/p0)**n) are accepted: every caller passes floats,
+    # complex numbers or arrays (CharacteristicFunction.param_values, the raw fast paths)
+    fns = load_numpy_functions(rec["code"], _expected(rec), lazy=lazy, argument_exponents=True)
     return CompiledCharacteristicFunction(rec, fns, **kw)
 
 

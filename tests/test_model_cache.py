@@ -258,3 +258,25 @@ def test_argument_exponents_accept_powers_of_parameters():
         load_numpy_functions(src, {"f": 2})  # the default stays strict
     f = load_numpy_functions(src, {"f": 2}, argument_exponents=True)["f"]
     assert f(6.0, 2.0) == 2.0**0.5 + 36.0
+
+
+@pytest.mark.parametrize("text, ok", [
+    ("alpha*(p_eq/p0)**n*exp(-lam*tau1)", True),     # Hes1's Hill coefficient, a parameter
+    ("lam**(n - 1) + 1", True),
+    ("lam**(10**10)", False),                         # a numeric tower: refused
+    ("lam**(n + 10**10**10)", False),                 # a tower inside a symbolic exponent
+    ("lam**q", False),                                # q is not a name of the function
+])
+def test_expression_text_symbolic_exponents(text, ok):
+    """Cached characteristic-function strings may have parameter exponents (the grammar
+    parses them, bounding every numeric exponent); numeric towers stay refused."""
+    from ddecont._compiled import GeneratedCodeError, check_expression_text
+
+    names = {"lam", "alpha", "p_eq", "p0", "n", "tau1"}
+    with pytest.raises(GeneratedCodeError):
+        check_expression_text("lam**n", names)       # the default stays strict
+    if ok:
+        check_expression_text(text, names, symbolic_exponents=True)
+    else:
+        with pytest.raises(GeneratedCodeError):
+            check_expression_text(text, names, symbolic_exponents=True)
