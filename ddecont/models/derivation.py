@@ -90,7 +90,7 @@ def linearise(model) -> Linearisation:
     to_cur = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
     eqs = [r.xreplace(to_cur) for r in rhs]
     psyms = [sp.Symbol(p) for p in model.parameters]
-    eq, source, guess = _equilibrium(model, cur, eqs)
+    eq, source, guess, status, message = _equilibrium(model, cur, eqs)
     numeric, eq_names = None, ()
     if eq is None:
         eq_names, xs, Fv = _numeric_unknowns(model, eqs, cur)
@@ -109,7 +109,9 @@ def linearise(model) -> Linearisation:
     allx = list(cur) + [s for syms in delayed.values() for s in syms]
     checks = (F.xreplace(to_cur), F.jacobian(allx).xreplace(to_cur))
     return Linearisation(equilibrium=eq, kind="numeric" if numeric else "symbolic",
-                         source=source, eq_names=tuple(eq_names), jacobians=jac,
+                         source=source, closed_form_status=status,
+                         equilibrium_message=message, eq_names=tuple(eq_names),
+                         jacobians=jac,
                          matrix=characteristic_matrix(jac, LAM), determinant=det,
                          factored=factored, factor=repeated_factor(factored), cur=cur,
                          psyms=psyms, checks=checks, numeric=numeric, t0=t0)
@@ -171,20 +173,23 @@ def _vanishes(model, exprs) -> bool:
 
 
 def _equilibrium(model, cur, eqs):
-    """``(mapping var -> expr or None, source, guess exprs)``."""
+    """``(mapping var -> expr or None, source, guess exprs, closed-form status, message)``."""
     psub = {sp.Symbol(p): v for p, v in model.defaults.items()}
     if model.equilibrium_given is not None:
         given = model.equilibrium_given
         sub = {c: given[v] for c, v in zip(cur, model.variables)}
         if _vanishes(model, [e.xreplace(sub) for e in eqs]):
-            return given, "given", None
-        return None, "given", [given[v] for v in model.variables]
-    sols = model.closed_form_equilibria()
+            return given, "given", None, "not-needed", "the given equilibrium (F = 0 proved)"
+        return (None, "given", [given[v] for v in model.variables], "not-needed",
+                "solved numerically at every parameter point from the given equilibrium "
+                "(a starting guess: F does not vanish there identically)")
+    found = model.closed_form()
     guess = [model.equilibrium_guess[v] for v in model.variables]
-    if sols:
+    best = None
+    if found.solutions:
         g = np.array([float(sp.N(e.subs(psub))) for e in guess])
-        best, dist = None, np.inf
-        for s in sols:
+        dist = np.inf
+        for s in found.solutions:
             try:
                 x = np.array([complex(sp.N(s[v].subs(psub))) for v in model.variables])
             except (TypeError, ValueError):
@@ -194,9 +199,15 @@ def _equilibrium(model, cur, eqs):
             d = np.linalg.norm(x.real - g)
             if d < dist:
                 best, dist = s, d
-        if best is not None:
-            return best, "solved", None
-    return None, "solved", guess
+    if best is not None:
+        return best, "solved", None, found.status, (
+            f"closed form: {found.message}; the one nearest equilibrium_guess at the defaults")
+    message = (f"solved numerically at every parameter point from equilibrium_guess: "
+               f"{found.message}" + ("" if found.solutions is None else
+                                     " (none finite and real at the defaults)"))
+    if found.status in ("timeout", "failed"):
+        print(f"ddecont: {model.source}: equilibrium {message}", file=sys.stderr, flush=True)
+    return None, "solved", guess, found.status, message
 
 
 def _clearly_nonzero(expr, point) -> bool:

@@ -45,7 +45,10 @@ RECORD, CHARACTERISTIC, FACTOR = "model/derivation", "model/characteristic", \
 _IDENT = re.compile(r"^(?!__)[A-Za-z_][A-Za-z0-9_]*$")
 #: Longest message string (delay or equilibrium expression) accepted from a record.
 MAX_TEXT = 20000
-_SOURCES = ("derivation.py", "derivation_cache.py", "linearization.py", "file.py", "parse.py")
+_SOURCES = ("derivation.py", "derivation_cache.py", "linearization.py", "file.py", "parse.py",
+            "closed_form.py")
+#: ``closed_form_status`` of a record: that of :mod:`.closed_form`, or "not-needed" (given).
+CLOSED_FORM_STATUSES = ("not-needed", "found", "none", "skipped", "timeout", "failed")
 
 
 @lru_cache(maxsize=None)
@@ -133,6 +136,8 @@ def model_record(model, lin) -> tuple[dict, dict]:
                      "name": model.name, "description": model.description,
                      "delays": [str(d) for d in model.delays]},
            "equilibrium_kind": lin.kind, "equilibrium_source": lin.source,
+           "closed_form_status": lin.closed_form_status,
+           "equilibrium_message": lin.equilibrium_message,
            "equilibrium_names": list(lin.eq_names),
            "equilibrium": {v: str(e) for v, e in lin.equilibrium.items()},
            "repeated": int(k), "factor": h is not None,
@@ -171,6 +176,9 @@ def check_record(rec) -> None:
     _texts([m["name"], m["description"], *m["delays"]], "texts")
     _need(rec.get("equilibrium_kind") in ("symbolic", "numeric")
           and rec.get("equilibrium_source") in ("given", "solved"), "equilibrium kind")
+    _need(rec.get("closed_form_status") in CLOSED_FORM_STATUSES
+          and isinstance(rec.get("equilibrium_message"), str), "closed-form status")
+    _texts([rec["equilibrium_message"]], "equilibrium_message")
     names = _names(rec.get("equilibrium_names"), "equilibrium_names", 64)
     _need(len(names) == (len(vs) if rec["equilibrium_kind"] == "numeric" else 0)
           and not set(names) & (set(ps) | set(vs)), "equilibrium_names")

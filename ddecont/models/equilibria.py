@@ -103,9 +103,8 @@ def _equilibrium_block(model) -> EquationBlock:
 
 def _closed_forms(model, vals):
     out = []
-    # once per model: sympy's solve is symbolic, and on a transcendental system it runs
-    # for its whole timeout (and on, in a thread that cannot be stopped)
-    sols = list(model.memo("closed_form_equilibria", model.closed_form_equilibria) or [])
+    # memoised on the model and cached with a model file: solved at most once
+    sols = list(model.closed_form_equilibria() or [])
     if model.equilibrium_given is not None:
         sols.append(model.equilibrium_given)
     subs = {sp.Symbol(k): v for k, v in vals.items()}

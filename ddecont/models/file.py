@@ -16,9 +16,11 @@ Optional keys (extensions):
   a numeric solution at every parameter point.
 * ``equilibrium_guess = { x = 1.0 }``: when ``equilibrium`` is absent, the
   closed-form equilibrium nearest this guess (default: the origin) at the
-  default parameters is used; if sympy finds none (or takes too long), the
-  equilibrium equations are solved numerically (``scipy.optimize.root``) from
-  the guess at each parameter point.
+  default parameters is used; if sympy finds none (or is not tried, or takes
+  longer than :data:`SOLVE_TIMEOUT` seconds: :mod:`.closed_form` states the
+  rule), the equilibrium equations are solved numerically
+  (``scipy.optimize.root``) from the guess at each parameter point, and the
+  derivation's ``closed_form_status`` and ``equilibrium_message`` say so.
 * ``neutral_roots = ["0", { value = "-I*w", multiplicity = 1, reason = "..." }]``:
   roots forced by a symmetry, proved symbolically and divided out of every
   count.  ``lam = 0`` is added automatically when it is a root for all
@@ -44,9 +46,8 @@ delays is an ODE; its characteristic function is a polynomial.
 
 from __future__ import annotations
 
-import threading
-
 from .._validation import check_finite
+from .closed_form import SOLVE_MAX_NONPOLYNOMIAL, SOLVE_TIMEOUT  # noqa: F401 -- re-exported
 from .linearization import ModelDerivation
 from .parse import ModelError, check_name, parse_expression, split_states
 
@@ -54,12 +55,6 @@ __all__ = ["DDEModel", "ModelError", "ModelDerivation"]
 
 _KEYS = ("variables", "parameters", "equations", "equilibrium", "equilibrium_guess",
          "neutral_roots", "name", "description")
-#: Seconds sympy may spend looking for a closed-form equilibrium.
-SOLVE_TIMEOUT = 10.0
-#: Largest system for which sympy looks for a closed-form equilibrium of equations that
-#: are not polynomial in the states: beyond it ``sympy.solve`` practically never succeeds,
-#: and its thread (which cannot be stopped) would keep a core busy after the timeout.
-SOLVE_MAX_NONPOLYNOMIAL = 3
 #: Largest number of variables: the symbolic characteristic determinant (Berkowitz,
 #: then a simplification of every coefficient) grows combinatorially -- about a minute at
 #: 6-8 variables on one core -- so larger systems are refused rather than left to hang.
@@ -319,38 +314,24 @@ class DDEModel:
             rhs.append(e2)
         return cur, delayed, rhs
 
+    def closed_form(self, timeout: float = SOLVE_TIMEOUT):
+        """The :class:`~ddecont.models.closed_form.ClosedForm` of ``F(x*, ..., x*) = 0``:
+        sympy's real closed-form solutions and a status saying what happened.
+
+        Computed once per model (the first call's ``timeout`` applies) and, for a model
+        file, cached on disk: see :mod:`ddecont.models.closed_form` for the rule (systems
+        of several variables that are not polynomial in the states are skipped; sympy
+        otherwise runs in a child process killed after ``timeout`` seconds).
+        """
+        from .closed_form import closed_form
+
+        return self.memo("closed_form", lambda: closed_form(self, timeout))
+
     def closed_form_equilibria(self, timeout: float = SOLVE_TIMEOUT):
-        """Real closed-form solutions of ``F(x*, ..., x*) = 0`` by sympy (``None`` if none
-        in ``timeout`` seconds)."""
-        import sympy as sp
-
-        cur, delayed, rhs = self.state_symbols()
-        eqs = [r.xreplace({s: c for syms in delayed.values() for s, c in zip(syms, cur)})
-               for r in rhs]
-        if len(cur) > SOLVE_MAX_NONPOLYNOMIAL and not all(
-                sp.together(e).as_numer_denom()[0].is_polynomial(*cur) for e in eqs):
-            return None
-        result = {}
-
-        def work():
-            try:
-                result["sols"] = sp.solve(eqs, cur, dict=True)
-            except Exception:  # noqa: BLE001 -- sympy raises many kinds; fall back to numerics
-                result["sols"] = None
-
-        th = threading.Thread(target=work, daemon=True)
-        th.start()
-        th.join(timeout)
-        sols = result.get("sols")
-        if not sols:
-            return None
-        out = []
-        for s in sols:
-            if len(s) != len(cur) or any(val.has(sp.I) or val.free_symbols - set(
-                    self._psyms.values()) for val in s.values()):
-                continue
-            out.append({v: s[c] for v, c in zip(self.variables, cur)})
-        return out or None
+        """Real closed-form solutions of ``F(x*, ..., x*) = 0`` by sympy, ``[{variable:
+        expression}]``, or ``None`` (none found, skipped, or not within ``timeout``
+        seconds: :meth:`closed_form` says which)."""
+        return self.closed_form(timeout).solutions
 
     def memo(self, key: str, build):
         """``build()``, computed once per model and ``key`` and kept on the model.

@@ -104,6 +104,12 @@ class ModelDerivation(JsonResult):
         ``det = c h**k`` (``repeated = k``), else ``cf``.
     equilibrium_kind : {"symbolic", "numeric"}
     equilibrium_source : {"given", "solved"}
+    closed_form_status : {"not-needed", "found", "none", "skipped", "timeout", "failed"}
+        What sympy's closed-form solve did (:mod:`~ddecont.models.closed_form`;
+        "not-needed" when the equilibrium is given).
+    equilibrium_message : str
+        One sentence on where the equilibrium comes from (e.g. solved numerically
+        from the guess because sympy found no closed form within the timeout).
     equilibrium_names : tuple of str
         Names of the numeric equilibrium unknowns (empty when symbolic).
     equilibrium : dict
@@ -120,6 +126,8 @@ class ModelDerivation(JsonResult):
         self._rec, self._fn, self._linearise = record, functions, symbolic
         self.equilibrium_kind = record["equilibrium_kind"]
         self.equilibrium_source = record["equilibrium_source"]
+        self.closed_form_status = record["closed_form_status"]
+        self.equilibrium_message = record["equilibrium_message"]
         self.equilibrium_names = tuple(record["equilibrium_names"])
         self.repeated = record["repeated"]
         self.cf = self.cf_curves = None
@@ -279,6 +287,8 @@ class ModelDerivation(JsonResult):
                 "equilibrium": {k: str(v) for k, v in self.equilibrium.items()},
                 "equilibrium_kind": self.equilibrium_kind,
                 "equilibrium_source": self.equilibrium_source,
+                "closed_form_status": self.closed_form_status,
+                "equilibrium_message": self.equilibrium_message,
                 "jacobians": {str(k): [[str(A[i, j]) for j in range(n)] for i in range(n)]
                               for k, A in self.jacobians.items()},
                 "characteristic_matrix": [[str(self.matrix[i, j]) for j in range(n)]
