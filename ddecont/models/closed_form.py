@@ -118,7 +118,12 @@ def _run_child(eqs, cur, timeout: float):
     parent, child = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(child, eqs, cur), daemon=True,
                        name="ddecont-closed-form")
-    proc.start()
+    try:
+        proc.start()
+    except (AssertionError, OSError) as exc:  # e.g. in a daemonic worker: no children
+        parent.close()
+        child.close()
+        return "error", f"cannot start a solver process ({type(exc).__name__}: {exc})"
     child.close()
     try:
         if not parent.poll(timeout):
@@ -193,8 +198,8 @@ def solve_closed_form(model, timeout: float = SOLVE_TIMEOUT) -> ClosedForm:
         return result(None, "timeout", f"sympy.solve found no closed form within {timeout:g} s "
                       f"(stopped)")
     if kind == "unsolvable":
-        return result(None, "none", f"sympy.solve cannot solve these equations "
-                      f"(NotImplementedError: {answer})")
+        return result(None, "none", "sympy.solve cannot solve these equations "
+                      "(NotImplementedError)")
     if kind == "error":
         return result(None, "failed", f"sympy.solve failed: {answer}")
     try:
