@@ -120,7 +120,7 @@ def _run_child(eqs, cur, timeout: float):
                        name="ddecont-closed-form")
     try:
         proc.start()
-    except (AssertionError, OSError) as exc:  # e.g. in a daemonic worker: no children
+    except (AssertionError, OSError, RuntimeError) as exc:  # e.g. a daemonic worker
         parent.close()
         child.close()
         return "error", f"cannot start a solver process ({type(exc).__name__}: {exc})"
