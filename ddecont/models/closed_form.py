@@ -34,7 +34,7 @@ import time
 from dataclasses import dataclass
 
 __all__ = ["ClosedForm", "SOLVE_TIMEOUT", "SOLVE_MAX_NONPOLYNOMIAL", "ENTRY", "closed_form",
-           "solve_closed_form"]
+           "solve_closed_form", "parse_solutions"]
 
 #: Seconds sympy may spend looking for a closed-form equilibrium (its child is then killed).
 SOLVE_TIMEOUT = 10.0
