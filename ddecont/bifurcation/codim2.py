@@ -103,7 +103,10 @@ def _det(rows):
         return rows[0][0]
     if len(rows) == 2:
         return rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0]
-    return mpmath.det(mpmath.matrix(rows))
+    try:
+        return mpmath.det(mpmath.matrix(rows))
+    except TypeError:  # mpmath's LU pivot search meets an all-zero column: exactly singular
+        return mpmath.mpf(0)
 
 
 def turning_point_system(curve: MpSystem, along: str, det: Callable | None = None,

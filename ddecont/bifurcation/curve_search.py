@@ -54,10 +54,20 @@ SIDE_EPS = 1e-4
 CUSP_TOL = 1e-4
 #: A start closer than this (relative to the box) to a computed curve lies on it.
 ON_CURVE_TOL = 2e-4
+#: Largest continuation step, in unknowns scaled by the box widths (parameters) and by
+#: ``1 + |x|`` at the start (frequency, states): :func:`unknown_scale`.
+STEP = 0.01
 
 
 def _scale(box):
     return np.array([box[0][1] - box[0][0], box[1][1] - box[1][0]], dtype=float)
+
+
+def unknown_scale(unknowns, values, widths) -> np.ndarray:
+    """Typical sizes of the unknowns for the continuation's ``scale``: the box width for a
+    parameter in ``widths``, ``1 + |value|`` at the start for the others."""
+    return np.array([float(widths[u]) if u in widths else 1.0 + abs(float(values[u]))
+                     for u in unknowns])
 
 
 def _nearest(curve_xy, xy, scale):
@@ -101,6 +111,9 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
     side_values : callable, optional
         ``side_values(values, p1, p2) -> mapping`` of ``cf`` parameters at a nearby
         parameter point (re-solving the equilibrium from ``values``), or ``None``.
+    params : ContinuationParameters, optional
+        Steps are in the unknowns scaled by :func:`unknown_scale` (default
+        ``h_max = STEP``, a hundredth of the box).
     g_test : callable, optional
         ``g_test(values, order) -> float``: ``g^(order)(0)`` of the deflated function
         (zero-Hopf: order 0; Bogdanov-Takens on a fold curve: order 1).
@@ -118,8 +131,7 @@ def search_curves(system, kind: str, starts: Sequence[dict], box, *, cf,
     (p1, lo1, hi1), (p2, lo2, hi2) = box
     boxr = ((lo1, hi1), (lo2, hi2))
     scale = _scale(boxr)
-    h = 0.02 * float(np.min(scale))
-    p = params or ContinuationParameters(h_initial=0.2 * h, h_min=1e-9 * h, h_max=h,
+    p = params or ContinuationParameters(h_initial=0.2 * STEP, h_min=1e-9 * STEP, h_max=STEP,
                                          max_steps=4000, closed_loop_tol=0.5)
     events = _events(system, kind, p1, p2, g_test)
     curves = list(done)
@@ -172,7 +184,9 @@ def _curve_from(system, kind, st, curves, events, p, b1, b2, scale, progress):
         return None
     try:
         br = system.continue_curve(st, both_ways=True, events=events, params=p,
-                                   bounds={p1: (lo1, hi1), p2: (lo2, hi2)})
+                                   bounds={p1: (lo1, hi1), p2: (lo2, hi2)},
+                                   scale=unknown_scale(system.unknowns, st,
+                                                       {p1: hi1 - lo1, p2: hi2 - lo2}))
     except (ContinuationError, ValueError, ArithmeticError) as exc:
         if progress:
             progress(f"start {p1} = {xy[0]:.6g}, {p2} = {xy[1]:.6g} not continued: {exc}")
@@ -273,6 +287,9 @@ def _curve_points(system, c, kind, p1, p2, scale):
         v = system.values(e.point)
         if base == SpecialKind.ZERO_HOPF and abs(v.get("omega", 1.0)) < 1e-6:
             continue  # that zero is the Bogdanov-Takens point
+        if base == SpecialKind.TURNING_POINT and kind == "hopf" and \
+                abs(v.get("omega", 1.0)) < 1e-6:
+            continue  # at omega = 0 the tangent is along omega: the Bogdanov-Takens end
         rec = c.records[e.index] if 0 <= e.index < len(c.records) else {}
         state = {u: v[u] for u in system.unknowns if u not in (p1, p2, "omega")}
         bt = base == SpecialKind.BOGDANOV_TAKENS

@@ -174,6 +174,9 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
         they come first, in their order, and the starts on them are skipped.
     on_branch : callable, optional
         ``on_branch(branch)`` once each new branch is finished (analysed).
+    params : ContinuationParameters, optional
+        Steps are in the unknowns scaled by ``1 + |x|`` at the start (states) and by
+        ``hi - lo`` (``P``); default ``h_max = 0.03``.
 
     Returns
     -------
@@ -183,8 +186,7 @@ def continue_equilibria(cf, block: EquationBlock, state: Sequence[str], free: st
     if not lo < hi:
         raise ValueError(f"range of {free!r} must be increasing, got [{lo}, {hi}]")
     prob = _Problem(block, state, free, dict(fixed or {}))
-    w = hi - lo
-    p = params or ContinuationParameters(h_initial=0.004 * w, h_min=1e-9 * w, h_max=0.03 * w,
+    p = params or ContinuationParameters(h_initial=0.004, h_min=1e-9, h_max=0.03,
                                          max_steps=3000)
     branches, skipped = list(done), []
     for x0, at, sign in [(x, lo, 1.0) for x in starts] + [(x, hi, -1.0) for x in starts_hi]:
@@ -245,16 +247,19 @@ def _continue_one(prob, y0, lo, hi, p, name, sign=1.0):
 
     direction = np.zeros(n + 1)
     direction[-1] = sign
+    # continue in (state / (1 + |state at the start|), P / (hi - lo)): a step h moves each
+    # state by at most h (1 + |x0|) and P by at most h (hi - lo)
+    scale = np.concatenate([1 + np.abs(y0[:-1]), [hi - lo]])
     try:
         try:
             br = continue_curve(prob.residual, y0, jac=prob.jacobian, direction=direction,
                                 params=p, events=[fold], bounds=bounds, names=prob.names,
-                                callback=keep)
+                                callback=keep, scale=scale)
         except ValueError as exc:
             if "orthogonal" not in str(exc):
                 raise
             br = continue_curve(prob.residual, y0, jac=prob.jacobian, params=p, events=[fold],
-                                bounds=bounds, names=prob.names, callback=keep)
+                                bounds=bounds, names=prob.names, callback=keep, scale=scale)
         status = Status.COMPLETED if br.status == "bounds" else Status(br.status)
         if status == Status.FAILED and "singular" in br.message:
             status = Status.SINGULAR

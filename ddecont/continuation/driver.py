@@ -34,8 +34,9 @@ from .events import Event
 from .linalg import SingularJacobian, as_residual, finite_difference_jacobian, tangent_vector
 from .run import ContinuationRun
 from .parameters import DEFAULT_PARAMETERS, ContinuationParameters
+from .scaling import Scaling, check_scale
 
-__all__ = ["continue_curve", "continue_both_ways", "normalise_bounds"]
+__all__ = ["continue_curve", "continue_both_ways", "normalise_bounds", "coordinate_label"]
 
 
 def normalise_bounds(bounds, size: int, names=None) -> list:
@@ -89,16 +90,31 @@ def _bound_events(bounds, names=None) -> list:
     return evs
 
 
-class _Recorder:
-    """Accumulates the branch while the continuation runs."""
+def coordinate_label(i, names=None) -> str:
+    """How a message names coordinate ``i``: its name, or ``x[i]`` without names."""
+    return f"x[{i}]" if names is None else str(names[i])
 
-    def __init__(self, names, meta):
+
+class _Recorder:
+    """Accumulates the branch while the continuation runs.
+
+    With a :class:`~.scaling.Scaling` the run's points and tangents (scaled unknowns) are
+    stored in the original unknowns (:meth:`to_x`)."""
+
+    def __init__(self, names, meta, scaling=None):
         self.points, self.tangents, self.steps = [], [], []
         self.residuals, self.iterations, self.events = [], [], []
         self.arclength = [0.0]
-        self.names, self.meta = names, meta
+        self.names, self.meta, self.scaling = names, meta, scaling
+
+    def to_x(self, x, t=None):
+        """``(x, t)`` in the original unknowns."""
+        if self.scaling is None:
+            return x, t
+        return self.scaling.to_x(x, t)
 
     def add(self, x, t, step, residual, iterations, s_total):
+        x, t = self.to_x(x, t)
         self.points.append(np.array(x, dtype=float))
         self.tangents.append(np.array(t, dtype=float))
         self.steps.append(float(step))
@@ -137,7 +153,7 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
                    params: ContinuationParameters | None = None,
                    events: Sequence[Event] = (), bounds=None, names=None,
                    callback: Callable | None = None, checkpoint=None,
-                   meta: dict | None = None) -> Branch:
+                   meta: dict | None = None, scale=None) -> Branch:
     """Continue the curve ``F(x) = 0`` from ``x0`` by pseudo-arclength.
 
     Parameters
@@ -172,6 +188,14 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
         steps, at the end, and on ``KeyboardInterrupt`` (then re-raised).
     meta : dict, optional
         Stored in ``branch.meta``.
+    scale : array_like (n+1,), optional
+        Positive typical sizes ``s`` of the unknowns: the curve is continued in
+        ``y = x / s``, so steps (``params.h_*``), tangent angles, corrections and the
+        closed-loop test are measured in the norm ``sqrt(sum_j (dx_j / s_j)^2)``
+        (:mod:`~ddecont.continuation.scaling`; e.g. box widths for parameters and
+        ``1 + |x_j|`` for states).  Points, tangents, events and callbacks stay in ``x``;
+        ``branch.steps`` and event arclengths are in the scaled norm and
+        ``branch.meta["scale"]`` records ``s``.  Default: no scaling (``s = 1``).
 
     Returns
     -------
@@ -189,12 +213,23 @@ def continue_curve(F: Callable, x0, *, jac: Callable | None = None, direction=No
     p = DEFAULT_PARAMETERS if params is None else params
     x0, jac, jac_kind = _check_inputs(F, x0, jac, p, names, events)
     box = normalise_bounds(bounds, x0.size, names)
-    run = ContinuationRun(F, jac, p, list(events), _bound_events(box, names))
-    x, t, start = _start(F, jac, x0, p, box, direction)
+    names = None if names is None else tuple(names)
+    events, bound_events = list(events), _bound_events(box, names)
+    s = check_scale(scale, x0.size)
     meta = dict(meta or {})
+    scaling = None
+    if s is not None:
+        scaling = Scaling(s)
+        F, jac, x0 = scaling.residual(F), scaling.jacobian(jac), scaling.to_y(x0)
+        direction = scaling.direction(direction)
+        events = [scaling.event(e) for e in events]
+        bound_events = [scaling.event(e) for e in bound_events]
+        meta["scale"] = [float(v) for v in s]
+    run = ContinuationRun(F, jac, p, events, bound_events, names)
+    rec = _Recorder(names, meta, scaling)
+    x, t, start = _start(F, jac, x0, p, box, direction, rec)
     meta.setdefault("jacobian", jac_kind)
     meta.setdefault("predictor", p.predictor)
-    rec = _Recorder(None if names is None else tuple(names), meta)
     rec.add(x, t, 0.0, start.residual, start.iterations, 0.0)
     run.begin(x, t)
     save = _saver(rec, run, checkpoint)
@@ -223,7 +258,8 @@ def _steps(run, rec, p, callback, checkpoint, save):
         if reason is not None:
             if not run.reject():
                 return "failed", (f"corrector failed at the minimum step h_min={p.h_min:g} "
-                                  f"near x={run.x.tolist()} after {run.accepted} steps: "
+                                  f"near x={rec.to_x(run.x)[0].tolist()} after "
+                                  f"{run.accepted} steps: "
                                   f"{reason}")
             continue
         end = run.accept(res, t_new, d, rec)
@@ -263,17 +299,19 @@ def _check_inputs(F, x0, jac, p, names, events):
     return x0, jac, jac_kind
 
 
-def _start(F, jac, x0, p, box, direction):
-    """The start point corrected onto the curve, its oriented tangent, the corrector result."""
+def _start(F, jac, x0, p, box, direction, rec):
+    """The start point corrected onto the curve, its oriented tangent, the corrector result
+    (in the run's unknowns; ``rec`` converts to the original ones for the box check)."""
     start = gauss_newton(F, jac, x0, p)
     if not start.converged:
         raise ContinuationError(f"start point could not be corrected onto the curve: "
                                 f"{start.message}")
     x = start.x
+    xo = rec.to_x(x)[0]
     for i, lo, hi in box:
-        if not lo <= x[i] <= hi:
-            raise ValueError(f"start point has x[{i}] = {x[i]:.6g} outside the bounds "
-                             f"[{lo:.6g}, {hi:.6g}]")
+        if not lo <= xo[i] <= hi:
+            raise ValueError(f"start point has {coordinate_label(i, rec.names)} = "
+                             f"{xo[i]:.6g} outside the bounds [{lo:.6g}, {hi:.6g}]")
     try:
         t = _orient(jac(x), direction)
     except SingularJacobian as exc:

@@ -23,7 +23,8 @@ class ContinuationParameters:
     """Knobs of pseudo-arclength continuation (all defaults live here).
 
     Step control (step ``h`` is a pseudo-arclength, measured in the Euclidean
-    norm of the unknowns ``x`` in R^(n+1))
+    norm of the unknowns ``x`` in R^(n+1), or of ``x / scale`` when
+    :func:`~ddecont.continuation.continue_curve` is given a ``scale``)
 
     Attributes
     ----------

@@ -34,8 +34,8 @@ class EventHit(NamedTuple):
 class ContinuationRun:
     """State of one continuation run: the current point, step size, events, arclength."""
 
-    def __init__(self, F, jac, p, events, bound_events):
-        self.F, self.jac, self.p = F, jac, p
+    def __init__(self, F, jac, p, events, bound_events, names=None):
+        self.F, self.jac, self.p, self.names = F, jac, p, names
         self.events, self.n_user = events + bound_events, len(events)
         self.predictor = make_predictor(p.predictor)
         self.control = StepController(p)
@@ -130,7 +130,9 @@ class ContinuationRun:
             ev = stop.event
             if ev.kind == SpecialKind.BOUNDS:
                 i = ev.data["coordinate"]
-                return "bounds", f"left the parameter box at x[{i}] = {stop.at.x[i]:.12g}"
+                label = f"x[{i}]" if self.names is None else str(self.names[i])
+                x_stop = rec.to_x(stop.at.x)[0]
+                return "bounds", f"left the parameter box at {label} = {x_stop[i]:.12g}"
             return "completed", f"terminal event {str(ev.kind)!r}"
         self.s_total += s_end
         if closing:
@@ -148,7 +150,8 @@ def record_hits(rec, hits, s_end, s_total, x_new, t_new, res):
         data = {"located": at.located, "message": at.message, **e.data}
         if e.classify is not None:
             data.update(e.classify(at.x, at.t))
-        rec.events.append(SpecialPoint(e.kind, idx, at.x, at.value, at.t, s_total + at.s, data))
+        x, t = rec.to_x(at.x, at.t)
+        rec.events.append(SpecialPoint(e.kind, idx, x, at.value, t, s_total + at.s, data))
 
     stop, s_prev, at_end = None, 0.0, []
     for hit in hits:
