@@ -32,7 +32,7 @@ from .special import SpecialKind
 from .corrector import gauss_newton
 from .events import Event
 from .linalg import SingularJacobian, as_residual, finite_difference_jacobian, tangent_vector
-from .run import ContinuationRun
+from .run import ContinuationRun, coordinate_label
 from .parameters import DEFAULT_PARAMETERS, ContinuationParameters
 from .scaling import Scaling, check_scale
 
@@ -88,11 +88,6 @@ def _bound_events(bounds, names=None) -> list:
                 evs.append(Event(SpecialKind.BOUNDS, g, terminal=True,
                                  data={"parameter": par, "coordinate": i, "side": side}))
     return evs
-
-
-def coordinate_label(i, names=None) -> str:
-    """How a message names coordinate ``i``: its name, or ``x[i]`` without names."""
-    return f"x[{i}]" if names is None else str(names[i])
 
 
 class _Recorder:

@@ -21,7 +21,12 @@ from .linalg import SingularJacobian, tangent_vector
 from .predictor import make_predictor
 from .stepcontrol import StepController
 
-__all__ = ["ContinuationRun", "EventHit", "record_hits"]
+__all__ = ["ContinuationRun", "EventHit", "record_hits", "coordinate_label"]
+
+
+def coordinate_label(i, names=None) -> str:
+    """How a message names coordinate ``i``: its name, or ``x[i]`` without names."""
+    return f"x[{i}]" if names is None else str(names[i])
 
 
 class EventHit(NamedTuple):
@@ -130,9 +135,9 @@ class ContinuationRun:
             ev = stop.event
             if ev.kind == SpecialKind.BOUNDS:
                 i = ev.data["coordinate"]
-                label = f"x[{i}]" if self.names is None else str(self.names[i])
                 x_stop = rec.to_x(stop.at.x)[0]
-                return "bounds", f"left the parameter box at {label} = {x_stop[i]:.12g}"
+                return "bounds", (f"left the parameter box at "
+                                  f"{coordinate_label(i, self.names)} = {x_stop[i]:.12g}")
             return "completed", f"terminal event {str(ev.kind)!r}"
         self.s_total += s_end
         if closing:
