@@ -36,7 +36,8 @@ import numpy as np
 
 from ._validation import check_finite
 from .characteristic_coefficients import CoefficientMethods
-from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
+from .characteristic_derived import (SHIFT_PARAMETER, derived_function, shifted_function,
+                                     shifted_symbolic)
 from .characteristic_symbols import NeutralRoot, exp_decomposition, lam_symbol, lambdify_function
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
@@ -172,6 +173,12 @@ class CharacteristicFunction(CoefficientMethods):
         return tuple(d for d in self.delay_terms if d != 0)
 
     # ------------------------------------------------------------------ numerics
+    @property
+    def parameter_symbols(self) -> tuple:
+        """The sympy symbols of :attr:`parameters`, in order (the generated functions'
+        arguments after ``lam``)."""
+        return tuple(self._syms)
+
     @cached_property
     def _args(self):
         return (lam_symbol(),) + self._syms
@@ -372,14 +379,7 @@ class CharacteristicFunction(CoefficientMethods):
         The neutral roots become ``lam_n - x``.  (A cached function returns the
         cached shifted function; see :mod:`ddecont.characteristic_cache`.)
         """
-        import sympy as sp
-
-        x = sp.Symbol(name)
-        return CharacteristicFunction(
-            self.expr.subs(self.lam, self.lam + x), tuple(self.parameters) + (name,),
-            [NeutralRoot(n.value - x, n.multiplicity, n.reason) for n in self.neutral_roots],
-            name=f"{self.name} shifted", defaults=dict(self.defaults),
-            real_coefficients=self.real_coefficients)
+        return shifted_symbolic(self, name)
 
     @classmethod
     def from_string(cls, text: str, parameters: Sequence[str], **kw) -> "CharacteristicFunction":

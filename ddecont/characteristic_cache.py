@@ -40,7 +40,8 @@ def _function_table(cf: CharacteristicFunction):
     """``{name: (args, expr)}`` of every numeric callable, and the bound layout (or error)."""
     import sympy as sp
 
-    args, syms = cf._args, cf._syms
+    syms = cf.parameter_symbols
+    args = (lam_symbol(),) + syms
     table = {"f": (args, cf.expr), "dlam": (args, cf.dlam_expr), "d2lam": (args, cf.d2lam_expr)}
     for i, s in enumerate(syms):
         table[f"dp_{i}"] = (args, cf.expr.diff(s))

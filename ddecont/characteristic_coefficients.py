@@ -56,6 +56,12 @@ class CoefficientMethods:
                 f">= {len(lead) - 1}, the degree of the undelayed part")
         return lead, delayed, [d for d in terms if d != 0]
 
+    @property
+    def lam_degree(self) -> int:
+        """Degree in ``lam`` of the undelayed part (the retarded leading term); raises
+        ``ValueError`` where the modulus bound cannot be formed."""
+        return len(self._bound_parts[0]) - 1
+
     @cached_property
     def _bound_parts(self):
         """Numeric coefficient callables for :meth:`modulus_bound` (see :attr:`bound_expressions`)."""

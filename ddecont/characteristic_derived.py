@@ -11,7 +11,22 @@ from __future__ import annotations
 
 from typing import Callable
 
-__all__ = ["derived_function", "shifted_function", "SHIFT_PARAMETER"]
+__all__ = ["derived_function", "shifted_function", "shifted_symbolic", "SHIFT_PARAMETER"]
+
+
+def shifted_symbolic(cf, name: str):
+    """The sympy-backed ``g(mu; p, x) = f(mu + x; p)`` of ``cf``, with the shift ``x`` a
+    new last parameter ``name`` and the neutral roots ``lam_n - x``."""
+    import sympy as sp
+
+    from .characteristic import CharacteristicFunction, NeutralRoot
+
+    x = sp.Symbol(name)
+    return CharacteristicFunction(
+        cf.expr.subs(cf.lam, cf.lam + x), tuple(cf.parameters) + (name,),
+        [NeutralRoot(n.value - x, n.multiplicity, n.reason) for n in cf.neutral_roots],
+        name=f"{cf.name} shifted", defaults=dict(cf.defaults),
+        real_coefficients=cf.real_coefficients)
 
 
 def derived_function(cf, key: str, build: Callable[[], object]):

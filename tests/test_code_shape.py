@@ -6,6 +6,10 @@ module reading another's private names (asserted from the source, like test_laye
 * ``from M import _name`` and ``M._name`` (``M`` an imported ddecont module) are refused
   across modules; importing a package-internal *module* whose name starts with ``_``
   (``ddecont._io``, ``ddecont._cache``) is allowed: those modules are the package's own.
+* ``obj._attr`` (``obj`` not ``self``/``cls``) is refused where ``_attr`` is a private
+  attribute that ddecont defines in another module only: one module does not reach into
+  another's objects.  Private attributes of other libraries (argparse's ``_actions``) are
+  not ddecont's to rename.
 """
 
 import ast
@@ -93,6 +97,50 @@ def test_functions_are_short():
                 if n > MAX_FUNCTION_LINES:
                     long.append(f"{mod}.{node.name}: {n} lines")
     assert long == []
+
+
+def _private_definitions(tree) -> set:
+    """Private names a module defines: functions, classes, ``self._x``/``obj._x``
+    assignments and class-level attributes."""
+    own = set()
+    for n in ast.walk(tree):
+        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            own.add(n.name)
+        elif isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Store):
+            own.add(n.attr)
+        elif isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) \
+                and n.value.id in ("self", "cls"):
+            own.add(n.attr)
+        elif isinstance(n, ast.Assign):
+            own.update(t.id for t in n.targets if isinstance(t, ast.Name))
+        elif isinstance(n, ast.Constant) and isinstance(n.value, str) and _private(n.value):
+            own.add(n.value)  # d["_f"] = ... in __dict__ stores
+    return {x for x in own if _private(x)}
+
+
+def private_attribute_reads(trees: dict) -> list:
+    """``obj._attr`` reads of private attributes that ddecont defines only elsewhere."""
+    own = {mod: _private_definitions(t) for mod, t in trees.items()}
+    everywhere = set().union(*own.values())
+    bad = []
+    for mod, tree in trees.items():
+        for n in ast.walk(tree):
+            if (isinstance(n, ast.Attribute) and isinstance(n.ctx, ast.Load)
+                    and _private(n.attr) and n.attr in everywhere and n.attr not in own[mod]
+                    and not (isinstance(n.value, ast.Name) and n.value.id in ("self", "cls"))):
+                bad.append(f"{mod}: {ast.unparse(n)}")
+    return bad
+
+
+def test_no_module_reads_another_modules_private_attributes():
+    trees = {mod: _tree(path) for mod, _, path in _modules()}
+    assert private_attribute_reads(trees) == []
+
+
+def test_the_private_attribute_checker():
+    trees = {"a": ast.parse("class C:\n    def __init__(self):\n        self._x = 1\n"),
+             "b": ast.parse("def f(c):\n    return c._x + c._y\n")}
+    assert private_attribute_reads(trees) == ["b: c._x"]   # _y is no one's in ddecont
 
 
 def test_no_module_reads_another_modules_private_names():

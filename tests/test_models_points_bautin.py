@@ -19,7 +19,6 @@ refined with the point (``F(x*) = a x*`` appended).
 import json
 
 import mpmath
-import pytest
 
 from ddecont.cli import main
 from ddecont.models.file import DDEModel

@@ -14,7 +14,7 @@ def hopf_frequency_guesses(cf, values, k: int = 3, n: int = 800) -> list:
     try:
         rho = cf.modulus_bound(values)
         w = np.linspace(rho / n, 1.05 * rho, n)
-        deg = len(cf._bound_parts[0]) - 1
+        deg = cf.lam_degree
         f = np.abs(cf.deflated(1j * w, values)) / (1 + w) ** deg
     except (ValueError, ArithmeticError):
         return []

@@ -108,6 +108,9 @@ def linearise(model) -> Linearisation:
     F = sp.Matrix(rhs)
     allx = list(cur) + [s for syms in delayed.values() for s in syms]
     checks = (F.xreplace(to_cur), F.jacobian(allx).xreplace(to_cur))
+    if n_vars >= PROGRESS_VARIABLES:  # the line that closes the one above (printed either way)
+        print(f"ddecont: {model.source}: derived in {time.perf_counter() - t0:.1f} s",
+              file=sys.stderr, flush=True)
     return Linearisation(equilibrium=eq, kind="numeric" if numeric else "symbolic",
                          source=source, closed_form_status=status,
                          equilibrium_message=message, eq_names=tuple(eq_names),
@@ -134,9 +137,6 @@ def characteristic(model, lin: Linearisation, defaults: dict):
         cf = CharacteristicFunction(det, params, neutral, name=model.name, defaults=defaults)
     except ValueError as exc:
         raise ModelError(f"characteristic function: {exc}") from None
-    if len(model.variables) >= PROGRESS_VARIABLES:
-        print(f"ddecont: {model.source}: derived in {time.perf_counter() - lin.t0:.1f} s",
-              file=sys.stderr, flush=True)
     h, _ = lin.factor
     if h is None:
         return cf, cf
@@ -230,7 +230,7 @@ def _neutral_roots(model, det, point=None):
     witness: where ``f(0)`` is clearly non-zero there, 0 is not an identical root and
     its (costly, for large systems) symbolic proof is skipped."""
     roots, seen = [], set()
-    for i, item in enumerate(model._neutral_input):
+    for i, item in enumerate(model.neutral_input):
         where = f"neutral_roots[{i}]"
         if isinstance(item, dict):
             value, reason = item.get("value"), str(item.get("reason", "declared symmetry"))

@@ -167,7 +167,7 @@ class DDEModel:
         return model
 
     _LAZY = frozenset({"equations", "delays", "equilibrium_given", "equilibrium_guess",
-                       "_funcs", "_psyms", "_neutral_input"})
+                       "_funcs", "_psyms", "neutral_input"})
 
     def __getattr__(self, attr):
         # a model read from the cache parses its file (sympy) on first need
@@ -243,9 +243,9 @@ class DDEModel:
         self.delays = tuple(sorted(delays, key=lambda d: (float(sp.N(d.subs(
             self._psyms_defaults()))), str(d))))
         self._equilibrium_input(equilibrium, guess)
-        self._neutral_input = list(neutral_roots) if isinstance(neutral_roots, (list, tuple)) \
+        self.neutral_input = list(neutral_roots) if isinstance(neutral_roots, (list, tuple)) \
             else None
-        if self._neutral_input is None:
+        if self.neutral_input is None:
             raise ModelError("neutral_roots: expected a list")
 
     def _psyms_defaults(self) -> dict:

@@ -71,7 +71,7 @@ def _equilibrium(model, params_f, params, equilibrium, mp):
         x0 = tay.refine_equilibrium([mpmath.mpmathify(v) for v in x0], params)
     else:
         x0 = [float(v) for v in x0]
-        res = np.max(np.abs(np.asarray(tay._residual(x0, params, False), float)))
+        res = np.max(np.abs(np.asarray(tay.residual(x0, params, False), float)))
         if not res <= 1e-8 * (1 + max(abs(v) for v in x0)):
             raise ModelError(f"equilibrium: {dict(zip(model.variables, x0))} is not an "
                              f"equilibrium (residual {res:.3g})")

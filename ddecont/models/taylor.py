@@ -111,7 +111,8 @@ class ModelTaylor:
         pv = [params[p] for p in self.parameters]
         return (self._mp()[0] if mp else self._np)(*y, *pv)
 
-    def _residual(self, x, params, mp):
+    def residual(self, x, params, mp):
+        """``F(x, ..., x)``: the right-hand side at the constant state ``x`` (mpmath if ``mp``)."""
         y = list(x) * (self.m + 1)
         fn = self._mp()[1] if mp else self._F_np
         return fn(*y, *[params[p] for p in self.parameters])
@@ -119,7 +120,7 @@ class ModelTaylor:
     def refine_equilibrium(self, x0, params):
         """Newton in mpmath (current precision) on ``F(x, ..., x) = 0`` from ``x0``."""
         def Fm(x):
-            return [mpmath.mpmathify(v) for v in self._residual(x, params, True)]
+            return [mpmath.mpmathify(v) for v in self.residual(x, params, True)]
 
         def Jm(x):
             J = self._values(x, params, True)[1]

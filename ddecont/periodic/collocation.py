@@ -89,6 +89,10 @@ class CollocationSystem:
     def pack(self, U, T, mu=None) -> np.ndarray:
         return np.concatenate([np.asarray(U, dtype=float).ravel(), [float(T)]])
 
+    def node_values(self, U):
+        """The solution at the collocation points (the interpolation operator on ``U``)."""
+        return self._apply(self._E0, U)
+
     @staticmethod
     def _apply(op, U):
         cols, vals = op

@@ -95,7 +95,7 @@ def monodromy(system, z, p):
     K = max(1, int(math.ceil(r - 1e-12)))
     g0 = _history_start(mesh, r)
     c = system.cpts
-    x = system._apply(system._E0, U)
+    x = system.node_values(U)
     cols_d = [mesh.locate(c - tk / T) for tk in tau]
     ys = [np.einsum("pj,pjn->pn", v, U[cc % N]) for cc, v in cols_d]
     Js = vf.jacobians(x.T, [y.T for y in ys], p)

@@ -221,7 +221,7 @@ def plot_order_parameters(res, ax=None):
     ax.set_ylim(-0.05, 1.05)
     if t.size > 1 and t[-1] > t[0]:
         ax.set_xlim(t[0], t[-1])
-    amp = res._amplitude()
+    amp = res.amplitude()
     if amp is not None:
         ax2 = ax.twinx()
         ok = np.isfinite(amp) & (amp > 0)

@@ -45,7 +45,6 @@ generation).  :func:`characteristic_hopf_points` builds ``P, Q, sigma`` from a
 
 from __future__ import annotations
 
-import cmath
 import math
 import sys
 from dataclasses import dataclass

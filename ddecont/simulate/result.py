@@ -167,7 +167,10 @@ class SimulationResult(JsonResult):
 
         return plot_order_parameters(self, ax=ax)
 
-    def _amplitude(self):
+    def amplitude(self):
+        """The perturbation amplitude drawn beside the order parameters (log scale):
+        ``|V|`` of the centre-of-mass velocity for the ring states, the spread for the
+        rotating state, ``None`` otherwise."""
         kind = self.parameters.get("state")
         o = self.observables
         if kind in ("ring", "ring-split"):
