@@ -181,3 +181,22 @@ def test_numeric_equilibrium_matches_brentq_and_lambert_w():
         w = np.sqrt(bb**2 - 1)
         assert p["omega"] == pytest.approx(w, abs=1e-8)
         assert p["tau"] == pytest.approx(np.arccos(1 / bb) / w, abs=1e-8)
+
+
+def test_heaviside_of_a_state_linearises_away_from_the_jump_and_is_refused_at_it():
+    """d/dx Heaviside = DiracDelta: 0 away from the jump, so x' = -x + a H(x(t - tau) - 1/2)
+    + b x(t - tau) about x* = 0 has f = lam + 1 - b e^{-lam tau} (Lambert W); an
+    equilibrium on the jump is refused with a message, not a NameError."""
+    from ddecont.models.file import ModelError
+
+    text = ('variables = ["x"]\nparameters = { a = 1.0, b = 0.5, tau = 1.0 }\n'
+            'equations = ["-x(t) + a*Heaviside(x(t - tau) - 0.5) + b*x(t - tau)"]\n'
+            'equilibrium = { x = 0.0 }\n')
+    res = stability(DDEModel.from_string(text), 1)
+    b, tau = 0.5, 1.0
+    want = -1 + lambertw(b * tau * np.exp(tau), 0) / tau   # lam + 1 = b e^{-lam tau}
+    assert res.unstable == 0 and abs(res.rightmost[0] - want) < 1e-10
+    on_jump = text.replace("a = 1.0, b = 0.5", "a = 2.0, b = 0.0").replace(  # H(0) = 1/2
+        "{ x = 0.0 }", "{ x = 1.0 }").replace("- 0.5) +", "- 1.0) +")
+    with pytest.raises(ModelError, match="not differentiable at the equilibrium"):
+        stability(DDEModel.from_string(on_jump), 1)

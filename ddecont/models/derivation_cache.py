@@ -32,6 +32,8 @@ import re
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
+
 from .. import _cache
 from .._compiled import GeneratedCodeError, load_numpy_functions
 from .linearization import ModelDerivation
@@ -205,8 +207,16 @@ def _functions(rec: dict, table: dict | None):
             raise
     import sympy as sp
 
-    return {name: sp.lambdify(tuple(args), expr, modules="numpy", cse=cse)
+    # d/dx Heaviside(x) = DiracDelta(x): 0 where x != 0, undefined (nan) at the jump, so a
+    # model is refused there by the "defined at the equilibrium" check, not by a NameError
+    modules = [{"DiracDelta": _dirac_delta}, "numpy"]
+    return {name: sp.lambdify(tuple(args), expr, modules=modules, cse=cse)
             for name, (args, expr, cse) in table.items()}, False
+
+
+def _dirac_delta(x, k=0):
+    x = np.asarray(x, dtype=float)
+    return np.where(x == 0, np.nan, 0.0)
 
 
 def lookup(key: str):
