@@ -238,6 +238,28 @@ def check_input_file(path, *, max_bytes: int = MAX_READ_BYTES, what: str = "file
     return path
 
 
+def read_json_object(path, build, *, what: str = "file", check=None):
+    """``build(d)`` of the JSON object in the checked input file ``path``.
+
+    ``check(d)`` may raise ``ValueError`` for a wrong layout.  A file that is not a JSON
+    object, or that ``check`` or ``build`` refuses (``ValueError``, ``KeyError``,
+    ``TypeError``, ``IndexError``, ``RecursionError``), raises one ``ValueError`` naming
+    the file and the ``what`` it should have been.
+    """
+    check_input_file(path, what=what)
+    try:
+        with open(os.fspath(path), encoding="utf-8") as fh:
+            d = json.load(fh)
+        if not isinstance(d, dict):
+            raise ValueError("not a JSON object")
+        if check is not None:
+            check(d)
+        return build(d)
+    except (ValueError, KeyError, TypeError, IndexError, RecursionError) as exc:
+        raise ValueError(f"{os.fspath(path)}: not a valid {what} "
+                         f"({type(exc).__name__}: {exc})") from None
+
+
 def read_jsonl(path, *, repair: bool = True) -> list:
     """Records of a JSON-lines file; a torn (unterminated or unparsable) last line is dropped.
 

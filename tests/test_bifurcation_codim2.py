@@ -26,6 +26,8 @@ from ddecont.bifurcation.sides import curve_normal, side_counts, side_offsets
 from ddecont.characteristic import CharacteristicFunction
 from ddecont.verify import mp_newton
 
+from _two_delay_reference import double_hopf_point  # noqa: E402
+
 HAYES = CharacteristicFunction.from_string("lam - a - b*exp(-lam*tau)", ["a", "b", "tau"])
 ZH = CharacteristicFunction.from_string("(lam - p)*(lam + q*exp(-lam*tau))", ["p", "q", "tau"])
 LOOP = CharacteristicFunction.from_string("lam + (p**2 + q**2)*exp(-lam*tau)", ["p", "q", "tau"])
@@ -77,14 +79,7 @@ def test_turning_point_of_a_hopf_circle():
 
 def _two_delay_reference(t1, t2):
     """Self-crossing of the Hopf curve ``(a(w), b(w))`` by findroot (at the current dps)."""
-    def ab(w):
-        c1, c2, s1, s2 = (mpmath.cos(w * t1), mpmath.cos(w * t2), mpmath.sin(w * t1),
-                          mpmath.sin(w * t2))
-        det = c1 * s2 - c2 * s1
-        return -c2 * w / det, c1 * w / det
-    u, v = mpmath.findroot(lambda u, v: [ab(u)[0] - ab(v)[0], ab(u)[1] - ab(v)[1]],
-                           (mpmath.mpf("2.567"), mpmath.mpf("5.350")))
-    return (u, v) + ab(u)
+    return double_hopf_point(t1, t2, ("2.567", "5.350"))
 
 
 def test_double_hopf_two_delays_against_findroot():

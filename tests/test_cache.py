@@ -4,7 +4,6 @@ Independent values: a fresh sympy-lambdified :class:`CharacteristicFunction`
 and the closed form ``lam^2 + a lam + b exp(-lam tau)`` written with numpy.
 """
 
-import json
 import os
 import stat
 import subprocess
@@ -16,6 +15,8 @@ import pytest
 import sympy as sp
 
 from ddecont import _cache
+
+from _cache_helpers import rewrite_entry  # noqa: E402
 from ddecont._compiled import GeneratedCodeError, check_expression_text, load_numpy_functions
 from ddecont.characteristic import LAM, CharacteristicFunction, NeutralRoot
 from ddecont.characteristic_cache import CompiledCharacteristicFunction, cached_characteristic
@@ -47,11 +48,7 @@ def _entry(cache_dir):
 
 
 def _rewrite(path, mutate, rehash=True):
-    rec = json.loads(path.read_text())
-    mutate(rec["payload"])
-    if rehash:
-        rec["sha256"] = _cache._digest(rec["payload"])
-    path.write_text(json.dumps(rec))
+    rewrite_entry(path, mutate, rehash)
 
 
 def _assert_values(cf):

@@ -26,6 +26,8 @@ from ddecont.models.derivation_cache import CHARACTERISTIC, RECORD
 from ddecont.models.file import DDEModel
 from ddecont.models.linearization import delay_matrices
 
+from _cache_helpers import rewrite_entry  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 MODELS = ROOT / "examples" / "models"
 SHIPPED = sorted(p.name for p in MODELS.glob("*.toml"))
@@ -145,11 +147,7 @@ def test_keyed_by_content(cache, tmp_path):
 
 
 def _rewrite(path, mutate, rehash=True):
-    rec = json.loads(path.read_text())
-    mutate(rec["payload"])
-    if rehash:
-        rec["sha256"] = _cache._digest(rec["payload"])
-    path.write_text(json.dumps(rec))
+    rewrite_entry(path, mutate, rehash)
 
 
 PAYLOAD = "__import__('os').system('touch {marker}')"

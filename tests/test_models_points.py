@@ -20,6 +20,8 @@ from ddecont.models.file import DDEModel
 from ddecont.models.parse import ModelError
 from ddecont.models.points import refine_points
 
+from _two_delay_reference import double_hopf_point  # noqa: E402
+
 TWO = """
 variables = ["x"]
 parameters = { a = -3.0, b = -4.3, t1 = 1.1, t2 = 2.0 }
@@ -39,14 +41,7 @@ def _curve(p1, p2, fixed, points, kind="hopf"):
 
 def _two_delay_reference(t1, t2=2):
     """``(omega_low, omega_high, a, b)`` at the current precision."""
-    def ab(w):
-        c1, c2, s1, s2 = (mpmath.cos(w * t1), mpmath.cos(w * t2), mpmath.sin(w * t1),
-                          mpmath.sin(w * t2))
-        det = c1 * s2 - c2 * s1
-        return -c2 * w / det, c1 * w / det
-    u, v = mpmath.findroot(lambda u, v: [ab(u)[0] - ab(v)[0], ab(u)[1] - ab(v)[1]],
-                           (mpmath.mpf("2.7"), mpmath.mpf("5.2")))
-    return (u, v) + ab(u)
+    return double_hopf_point(t1, t2, ("2.7", "5.2"))
 
 
 def _digits(text):

@@ -9,6 +9,7 @@ import pytest
 
 from ddecont._result import JsonResult
 from ddecont.simulate.observables import GrowthFit
+from test_layering import _modules
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -46,21 +47,20 @@ def test_from_json_needs_from_dict():
         NoBack.from_json("{}")
 
 
+def _classes():
+    """``(module name, module path, ClassDef)`` of every class defined in ddecont."""
+    for mod, _, path in _modules():
+        tree = ast.parse(open(path, encoding="utf-8").read())
+        for cls in (n for n in ast.walk(tree) if isinstance(n, ast.ClassDef)):
+            yield mod, path, cls
+
+
 def _to_json_annotations():
     """``(module path, class, annotation)`` of every ``to_json`` defined in ddecont."""
-    out = []
-    for dirpath, _, files in os.walk(os.path.join(ROOT, "ddecont")):
-        for f in files:
-            if not f.endswith(".py"):
-                continue
-            path = os.path.join(dirpath, f)
-            tree = ast.parse(open(path, encoding="utf-8").read())
-            for cls in (n for n in ast.walk(tree) if isinstance(n, ast.ClassDef)):
-                for fn in cls.body:
-                    if isinstance(fn, ast.FunctionDef) and fn.name == "to_json":
-                        ann = ast.unparse(fn.returns) if fn.returns is not None else None
-                        out.append((os.path.relpath(path, ROOT), cls.name, ann))
-    return out
+    return [(os.path.relpath(path, ROOT), cls.name,
+             ast.unparse(fn.returns) if fn.returns is not None else None)
+            for _, path, cls in _classes() for fn in cls.body
+            if isinstance(fn, ast.FunctionDef) and fn.name == "to_json"]
 
 
 def test_no_to_json_returns_a_dict():
@@ -76,8 +76,8 @@ NOT_RESULTS = {
     "ddecont.characteristic_symbols.NeutralRoot": "a part of a result (neutral_root_details)",
     "ddecont.continuation.parameters.ContinuationParameters": "settings, not a result",
     "ddecont.continuation.special.SpecialPoint": "a part of a result (special_points)",
-    "ddecont.continuation.branch.Branch": "its own file format ('format' key, resume files); "
-                                         "continuation/branch.py is another helper's this round",
+    "ddecont.continuation.branch.Branch": "its own file format ('format' key, NaN kept as "
+                                         "NaN for exact round trips of resume files)",
     "ddecont.periodic.hopf.HopfPoint": "a part of a result (an orbit branch's start)",
     "ddecont.periodic.branch.OrbitPoint": "a part of a result (OrbitBranch.points)",
     "ddecont.models.file.DDEModel": "an input (the model file), not a result",
@@ -92,19 +92,9 @@ OWN_FROM_JSON: set = set()
 
 def _serialising_classes():
     """``module.Class`` of every class in ddecont that defines ``to_dict`` or ``to_json``."""
-    out = []
-    for dirpath, _, files in os.walk(os.path.join(ROOT, "ddecont")):
-        for f in files:
-            if not f.endswith(".py"):
-                continue
-            path = os.path.join(dirpath, f)
-            mod = os.path.relpath(path, ROOT)[:-3].replace(os.sep, ".").removesuffix(".__init__")
-            tree = ast.parse(open(path, encoding="utf-8").read())
-            for cls in (n for n in ast.walk(tree) if isinstance(n, ast.ClassDef)):
-                names = {fn.name for fn in cls.body if isinstance(fn, ast.FunctionDef)}
-                if names & {"to_dict", "to_json"} and f"{mod}.{cls.name}" != "ddecont._result.JsonResult":
-                    out.append(f"{mod}.{cls.name}")
-    return out
+    return [f"{mod}.{cls.name}" for mod, _, cls in _classes()
+            if {fn.name for fn in cls.body if isinstance(fn, ast.FunctionDef)}
+            & {"to_dict", "to_json"} and f"{mod}.{cls.name}" != "ddecont._result.JsonResult"]
 
 
 def test_every_result_class_is_a_json_result():

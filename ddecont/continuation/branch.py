@@ -12,7 +12,6 @@ the special point.
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 
@@ -156,18 +155,9 @@ class Branch:
     @classmethod
     def load(cls, path) -> "Branch":
         """Read a file written by :meth:`save`; a malformed one raises ``ValueError`` naming it."""
-        from .._io import check_input_file
+        from .._io import read_json_object
 
-        check_input_file(path, what="branch file")
-        try:
-            with open(os.fspath(path), encoding="utf-8") as fh:
-                d = json.load(fh)
-            if not isinstance(d, dict):
-                raise ValueError("not a JSON object")
-            return cls.from_dict(d)
-        except (ValueError, KeyError, TypeError, IndexError, RecursionError) as exc:
-            raise ValueError(f"{os.fspath(path)}: not a valid branch file "
-                             f"({type(exc).__name__}: {exc})") from None
+        return read_json_object(path, cls.from_dict, what="branch file")
 
     def __eq__(self, other):
         return isinstance(other, Branch) and self.to_json() == other.to_json()

@@ -330,16 +330,10 @@ def _logged(log, record, compute) -> list:
 def _resumed(log) -> list:
     """The finished curves of a resume log: those numbered ``0, 1, ...`` without a gap,
     the first record of each (the curves after a dropped one are recomputed)."""
-    if log is None:
-        return []
-    by_index = {}
-    for r in log.of("curve"):
-        c = BifurcationCurve.from_resume(r["curve"])
-        by_index.setdefault(c.index, c)
-    done = []
-    while len(done) in by_index:
-        done.append(by_index[len(done)])
-    return done
+    from .resume_log import leading_pieces
+
+    return leading_pieces(log, "curve", BifurcationCurve.from_resume, lambda c: c.index,
+                          lambda i: i)
 
 
 def envelope(curves, n: int = 25):

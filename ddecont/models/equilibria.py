@@ -250,15 +250,8 @@ def _branch_log(resume, model, model_hash, free, p_range, fixed, guesses, progre
 def _resumed_branches(log) -> list:
     """Finished branches ``b0, b1, ...`` of the log without a gap (the first record of each;
     those after a dropped one are recomputed)."""
-    if log is None:
-        return []
     from ..bifurcation.equilibrium_result import EquilibriumBranch
+    from .resume_log import leading_pieces
 
-    by_name = {}
-    for r in log.of("branch"):
-        b = EquilibriumBranch.from_resume(r["branch"])
-        by_name.setdefault(b.name, b)
-    done = []
-    while f"b{len(done)}" in by_name:
-        done.append(by_name[f"b{len(done)}"])
-    return done
+    return leading_pieces(log, "branch", EquilibriumBranch.from_resume, lambda b: b.name,
+                          lambda i: f"b{i}")

@@ -25,7 +25,7 @@ import math
 
 from .._json import to_jsonable
 
-__all__ = ["model_fingerprint", "request", "open_log", "check_starts"]
+__all__ = ["model_fingerprint", "request", "open_log", "check_starts", "leading_pieces"]
 
 #: Bumped when the records' layout or the computation behind them changes.
 LAYOUT = 1
@@ -53,6 +53,22 @@ def open_log(path, req, validate, progress=None):
     from ..resume import ResumeLog
 
     return ResumeLog(path, req, validate=validate, progress=progress)
+
+
+def leading_pieces(log, kind: str, build, key, label) -> list:
+    """The finished pieces ``label(0), label(1), ...`` of ``log``'s ``kind`` records without a
+    gap: ``build(record[kind])`` each, the first record of each ``key`` (the pieces after a
+    dropped one are recomputed); ``[]`` without a log."""
+    if log is None:
+        return []
+    by_key = {}
+    for r in log.of(kind):
+        piece = build(r[kind])
+        by_key.setdefault(key(piece), piece)
+    done = []
+    while label(len(done)) in by_key:
+        done.append(by_key[label(len(done))])
+    return done
 
 
 def check_starts(starts) -> list:

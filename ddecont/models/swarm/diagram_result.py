@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 
 from ..._io import atomic_write
@@ -75,17 +74,12 @@ class StabilityDiagram(JsonResult):
     @classmethod
     def load(cls, path) -> "StabilityDiagram":
         """Read a ``diagram.json``; a malformed file raises ``ValueError`` naming it."""
-        from ..._io import check_input_file
+        from ..._io import read_json_object
 
-        check_input_file(path, what="diagram file")
-        try:
-            with open(os.fspath(path), encoding="utf-8") as fh:
-                d = json.load(fh)
-            if not isinstance(d, dict) or not isinstance(d.get("curves"), dict):
+        def check(d):
+            if not isinstance(d.get("curves"), dict):
                 raise ValueError("not an object with 'params' and 'curves'")
-            return cls.from_dict(d)
-        except (ValueError, KeyError, TypeError, RecursionError) as exc:
-            raise ValueError(f"{os.fspath(path)}: not a valid diagram file ({exc})") from None
+        return read_json_object(path, cls.from_dict, what="diagram file", check=check)
 
     def with_points(self, path) -> "StabilityDiagram":
         """A copy carrying the transition points of a sweep results file (:func:`read_points`)."""
