@@ -61,3 +61,25 @@ def test_parser_mirrors_of_engine_constants_agree():
     assert cli_tr.STATES == transitions.STATES and cli_tr.METHODS == transitions.METHODS
     assert tuple(cli_sim.STATE_CHOICES) == tuple(SIM_STATES)
     assert diagram.DEFAULT_RANGE is DEFAULT_RANGE
+
+
+def _blas_threads(code_before_main, extra_env):
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    for var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        env.pop(var, None)
+    env.update(extra_env)
+    code = (code_before_main + "import os\nfrom ddecont.cli import main\n"
+            "try:\n    main(['--version'])\nexcept SystemExit:\n    pass\n"
+            "print(os.environ.get('OPENBLAS_NUM_THREADS'), os.environ.get('MKL_NUM_THREADS'))")
+    r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    return r.stdout.split()[-2:]
+
+
+def test_the_command_asks_for_one_blas_thread_unless_told_otherwise():
+    """``main`` sets one BLAS thread before numpy loads, keeps a user's choice, and changes
+    nothing once numpy is loaded (a Python caller's own process)."""
+    assert _blas_threads("", {}) == ["1", "1"]
+    assert _blas_threads("", {"OPENBLAS_NUM_THREADS": "3"}) == ["3", "1"]
+    assert _blas_threads("import numpy\n", {}) == ["None", "None"]

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from .. import __version__
@@ -123,8 +124,27 @@ def _missing_action(parser, args) -> int:
     return 2
 
 
+#: Thread-count variables of the BLAS libraries numpy may load, set to 1 by :func:`main`.
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def single_blas_thread() -> None:
+    """One BLAS thread for this process, unless the user chose a number or numpy is loaded.
+
+    ddecont's matrices are small (at most a few thousand rows, in the spectral
+    discretisation), so extra BLAS threads only spin: they doubled the CPU time of a
+    single-point command on a 2-core machine, and of ``import numpy`` itself, without
+    making it faster.  Parallel work (``diagram``, sweeps) uses processes instead.  A value
+    already in the environment is kept, so ``OPENBLAS_NUM_THREADS=4 ddecont ...`` works.
+    """
+    if "numpy" not in sys.modules:
+        for var in BLAS_THREAD_VARIABLES:
+            os.environ.setdefault(var, "1")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
+    single_blas_thread()
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
@@ -135,8 +155,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{_name(args)}: interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:  # e.g. `ddecont ... --json | head`: the reader went away
-        import os
-
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
     except Exception as exc:  # the one error boundary: see the module docstring

@@ -128,7 +128,12 @@ def _count_box(f, df, box):
 
 
 def _split(f, df, box, n):
-    """Halve ``box`` across its longer side (cut moved off roots); ``[(box, count), ...]``."""
+    """Halve ``box`` across its longer side (cut moved off roots); ``[(box, count), ...]``.
+
+    Only the first half is counted: the second holds the rest of the certified ``n``
+    (the argument principle is additive, and a root on the cut makes the first count
+    fail, so the cut moves).
+    """
     wide = (box.x1 - box.x0) >= (box.y1 - box.y0)
     for frac in _FRACTIONS:
         if wide:
@@ -139,25 +144,26 @@ def _split(f, df, box, n):
             kids = [Rectangle(box.x0, box.x1, box.y0, ym), Rectangle(box.x0, box.x1, ym, box.y1)]
         try:
             first = _count_box(f, df, kids[0])
-            second = _count_box(f, df, kids[1])
         except RootCountError:
             continue
-        if first + second == n:
-            return [(k, m) for k, m in zip(kids, (first, second)) if m]
+        if 0 <= first <= n:
+            return [(k, m) for k, m in zip(kids, (first, n - first)) if m]
     raise RootCountError(f"could not split {box!r} holding {n} root(s)")
 
 
-def _polish(f, df, box):
+def _polish(f, df, box, grow=0.1):
     """Newton (:func:`~ddecont.roots.newton.newton`) from the centre of ``box`` (one simple root).
 
-    ``None`` unless the iterate ends in ``box`` grown by a tenth of its size, and the
-    iteration neither met a non-finite value nor a vanishing derivative.
+    ``None`` unless the iterate ends in ``box`` grown by ``grow`` times its size, and the
+    iteration neither met a non-finite value nor a vanishing derivative.  With ``grow=0``
+    a converged iterate inside a box that holds exactly one root *is* that root.
     """
     res = newton(lambda w: complex(f(np.array([w]))[0]), lambda w: complex(df(np.array([w]))[0]),
                  box.center, tol=NEWTON_TOL, maxit=NEWTON_MAXIT)
-    if res.status not in ("converged", "max-iterations"):
+    if res.status not in ("converged", "max-iterations") or \
+            (grow == 0 and res.status != "converged"):
         return None
-    hw = 0.1 * max(box.x1 - box.x0, box.y1 - box.y0)
+    hw = grow * max(box.x1 - box.x0, box.y1 - box.y0)
     grown = Rectangle(box.x0 - hw, box.x1 + hw, box.y0 - hw, box.y1 + hw)
     return res.root if grown.contains(res.root) else None
 
@@ -170,8 +176,8 @@ def _isolate(f, df, region, n, max_splits=400):
     while stack:
         box, m = stack.pop()
         size = max(box.x1 - box.x0, box.y1 - box.y0)
-        if m == 1 and size <= 0.05 * scale:
-            z = _polish(f, df, box)
+        if m == 1:  # early: only a converged iterate inside the box; late: next to it too
+            z = _polish(f, df, box, grow=0.1 if size <= 0.05 * scale else 0.0)
             if z is not None:
                 out.append(z)
                 continue
