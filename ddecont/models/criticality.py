@@ -70,9 +70,6 @@ def attach_curve_criticality(model, curve, *, dps: int = 30):
     ``converged`` says whether the refinement met its tolerance).  The stability-deciding
     view ``curve.points`` keeps its keys (``p1, p2, omega``).  Returns ``curve``.
     """
-    import mpmath
-
-    from ..bifurcation.mp_refine import decimal_values
     from ..continuation.branch import SpecialPoint, Status
     from .normal_form import generalized_hopf
 
@@ -95,11 +92,9 @@ def attach_curve_criticality(model, curve, *, dps: int = 30):
             signs.append(None if c in (None, "degenerate") else (1 if rec["l1"] > 0 else -1))
         return signs
 
-    # the fixed parameters as decimals (0.1 is 0.1, not the double nearest to it), made
-    # above the working precision, so that the refined digits are those of the parameters
-    # as given (mpmath numbers keep the precision they were made at)
-    with mpmath.workdps(int(dps) + 20):
-        exact = decimal_values(curve.fixed)
+    # the fixed parameters as the decimals they were typed as (repr: 0.1 is "0.1", not the
+    # double nearest to it); generalized_hopf makes them mpmath numbers at its precision
+    exact = {k: repr(float(v)) for k, v in curve.fixed.items()}
     for c in cs.curves:
         signs = annotate(c.records)
         for i in range(len(signs) - 1):

@@ -36,7 +36,12 @@ __all__ = ["first_lyapunov", "lyapunov_along", "refine_hopf", "amplitude_estimat
 
 def _params(model, params, mp):
     """All parameters (defaults filled), validated in float (known names, finite values,
-    positive delays); mpmath numbers if ``mp``."""
+    positive delays); mpmath numbers if ``mp``.
+
+    The one conversion of parameter values: a value may be a float or int (taken
+    exactly, as mpmath does), a decimal string (``"0.1"`` is the decimal 0.1, made at
+    the current mpmath precision: call inside the working precision) or an mpmath
+    number (kept as it is)."""
     from .._validation import check_finite
     params = dict(params or {})
     extra = sorted(set(params) - set(model.parameters))
@@ -44,7 +49,7 @@ def _params(model, params, mp):
         raise ModelError(f"unknown parameter {extra[0]!r}; the model has {list(model.parameters)}")
     fl = dict(model.defaults)
     for k, v in params.items():
-        fl[k] = check_finite(k, float(mpmath.mpmathify(v)) if isinstance(v, str) else v)
+        fl[k] = check_finite(k, v)
     tay = taylor(model)
     for d, val in zip(model.delays, tay.delay_values(fl)):
         if not val > 0:
@@ -88,8 +93,9 @@ def first_lyapunov(model, params: Mapping[str, float] | None, omega: float,
     ----------
     model : DDEModel
     params : mapping
-        Parameter values at the Hopf point (defaults fill the rest); with ``dps``,
-        strings or mpmath numbers keep their digits.
+        Parameter values at the Hopf point (defaults fill the rest): floats (taken
+        exactly), decimal strings (``"0.1"`` is the decimal 0.1, made at ``dps + 10``
+        digits with ``dps``) or mpmath numbers (kept).
     omega : float
         Hopf frequency, ``lam = i omega``; a negative value is replaced by ``|omega|``
         (the right-hand side is real, so ``-i omega`` is the conjugate root; a note says so).
@@ -125,9 +131,9 @@ def first_lyapunov(model, params: Mapping[str, float] | None, omega: float,
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
     from .._validation import check_finite
-    flipped = check_finite("omega", float(mpmath.mpmathify(omega))) < 0
+    flipped = check_finite("omega", omega) < 0
     if flipped:      # real right-hand side: -i w is the conjugate of the root i w
-        omega = -mpmath.mpmathify(omega) if isinstance(omega, str) else -omega
+        omega = omega.strip()[1:] if isinstance(omega, str) else -omega
     if dps is not None:
         dps = check_dps(dps)
     if refine is not None:
@@ -268,7 +274,9 @@ def generalized_hopf(model, p1: str, p2: str, point_a: Mapping, point_b: Mapping
         Hopf points (``{"omega": w, p1: v1, p2: v2}`` or with ``"params"``) whose ``l1``
         have opposite signs (e.g. a pair from :func:`lyapunov_along`'s ``sign_changes``).
     fixed : mapping, optional
-        Values of the other parameters (default: those of ``point_a``, then the model's).
+        Values of the other parameters (default: those of ``point_a``, then the model's):
+        floats (taken exactly), decimal strings (``"0.1"`` is the decimal 0.1) or mpmath
+        numbers, converted once at the working precision ``dps + 10``.
 
     Returns
     -------
@@ -279,34 +287,36 @@ def generalized_hopf(model, p1: str, p2: str, point_a: Mapping, point_b: Mapping
     for p in (p1, p2):
         if p not in model.parameters:
             raise ModelError(f"unknown parameter {p!r}; the model has {list(model.parameters)}")
+    dps = check_dps(dps)
     pa, wa = _split_point(model, point_a)
     pb, wb = _split_point(model, point_b)
-    base = dict(model.defaults)
-    base.update({k: v for k, v in pa.items() if k not in (p1, p2)})
-    base.update(fixed or {})
+    given = dict(pa)
+    given.update({k: v for k, v in (fixed or {}).items() if k not in (p1, p2)})
+    base_f = _params(model, given, False)
+    with mpmath.workdps(dps + 10):        # mp_newton's working precision
+        base_mp = _params(model, given, True)
 
-    def params_of(x):
-        out = dict(base)
+    def params_of(x, mp):
+        out = dict(base_mp if mp else base_f)
         out[p1], out[p2] = x[1], x[2]
         return out
 
     def h(x, mp):
-        pv = params_of(x)
         if mp:
-            eq = _equilibrium(model, {k: float(v) for k, v in pv.items()},
-                              {k: mpmath.mpmathify(v) for k, v in pv.items()}, None, True)
+            pv = params_of(x, True)
+            eq = _equilibrium(model, {k: float(v) for k, v in pv.items()}, pv, None, True)
             return _det(model, pv, eq, x[0], True)
-        pf = _params(model, pv, False)
+        pf = _params(model, params_of(x, False), False)
         return _det(model, pf, _equilibrium(model, pf, pf, None, False), float(x[0]), False)
 
     def l1(x, mp):
         if mp:
-            nf = first_lyapunov(model, params_of(x), x[0], dps=mpmath.mp.dps - 10)
+            nf = first_lyapunov(model, params_of(x, True), x[0], dps=mpmath.mp.dps - 10)
             return nf.mp["l1"]
-        return first_lyapunov(model, params_of([float(v) for v in x]), float(x[0])).l1
+        return first_lyapunov(model, params_of([float(v) for v in x], False), float(x[0])).l1
 
-    xa = [float(wa), float(pa.get(p1, base[p1])), float(pa.get(p2, base[p2]))]
-    xb = [float(wb), float(pb.get(p1, base[p1])), float(pb.get(p2, base[p2]))]
+    xa = [float(wa), float(pa.get(p1, base_f[p1])), float(pa.get(p2, base_f[p2]))]
+    xb = [float(wb), float(pb.get(p1, base_f[p1])), float(pb.get(p2, base_f[p2]))]
     return locate_generalized_hopf(h, l1, xa, xb, dps=dps, names=("omega", p1, p2))
 
 
