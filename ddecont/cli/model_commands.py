@@ -41,6 +41,10 @@ _OPTIONS = {
                          help="grid points per parameter of the check for closed curves that "
                               "no scan line meets (default 17; 0: no check; a loop holding no "
                               "grid point can be missed)"),
+    # the actions with progress (curve, points, equilibria) add their own --quiet
+    "--quiet": dict(action="store_true",
+                    help="accepted by every model action; this one prints no progress, so "
+                         "there is nothing to silence (warnings still go to stderr)"),
     "--resume": dict(metavar="FILE", default=None,
                      help="JSON-lines file: each finished curve is appended as it is done; "
                           "rerunning the same request with the same FILE reuses them"),
@@ -86,7 +90,8 @@ def _write_out(args, obj) -> None:
         from .._io import atomic_write_json
 
         atomic_write_json(out, obj)
-        print(f"ddecont: wrote {out}", file=sys.stderr)
+        if not getattr(args, "quiet", False):
+            print(f"ddecont: wrote {out}", file=sys.stderr)
 
 
 def _check_out(args) -> None:
@@ -339,4 +344,6 @@ def register(sub) -> None:
     dv.set_defaults(func=run_derive_model)
     from .normal_form import register_normal_form
     register_normal_form(msub)
+    for action in msub.choices.values():   # one flag set: every action takes --quiet
+        add_model_options(action, ("--quiet",))
     # no default func: `ddecont model` alone prints usage and one error line (cli.main)

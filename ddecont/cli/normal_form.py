@@ -8,23 +8,43 @@ conventions ``|q| = 1``, ``p Delta'(i omega) q = 1``, ``l1 = Re(c1) / omega``).
 
 from __future__ import annotations
 
+import math
+
 from ._common import emit_json
 
-__all__ = ["register_normal_form", "run_normal_form_model"]
+__all__ = ["register_normal_form", "run_normal_form_model", "MAX_DIGITS"]
+
+#: Largest ``--digits`` (as ``model points``): 1000 digits take about 2 s on Hutchinson.
+MAX_DIGITS = 1000
+
+
+def _check_flags(args) -> None:
+    """``--omega``, ``--digits`` and ``--dmu`` refused before the model is read."""
+    from .._validation import PARAMETER_MAGNITUDE
+    w, top = args.omega, PARAMETER_MAGNITUDE
+    if not (math.isfinite(w) and w > 0):
+        raise ValueError(f"--omega must be a finite positive number, got {w}")
+    if not 1 / top <= w <= top:
+        raise ValueError(f"--omega {w:g} is outside the supported range [{1 / top:g}, {top:g}]")
+    if not 15 <= args.digits <= MAX_DIGITS:
+        raise ValueError(f"--digits must be an integer in [15, {MAX_DIGITS}], got {args.digits}")
+    d = args.dmu
+    if d is not None and not (math.isfinite(d) and (d == 0 or 1 / top <= abs(d) <= top)):
+        raise ValueError(f"--dmu must be 0 or a finite number of magnitude in [{1 / top:g}, "
+                         f"{top:g}], got {d}")
 
 
 def run_normal_form_model(args) -> int:
     """Hopf point refined in ``(omega, P)``, ``l1``, ``criticality``, ``c1``, ``lam'(P)``."""
     import mpmath
 
-    from ..models.normal_form import amplitude_estimate, first_lyapunov, refine_hopf
+    from ..models.normal_form import first_lyapunov, orbit_estimate, refine_hopf
     from .model_commands import load_model, model_params
+    _check_flags(args)
     model = load_model(args)
     if args.free not in model.parameters:
         raise ValueError(f"--free: {args.free!r} is not a parameter of the model "
                          f"{list(model.parameters)}")
-    if not args.omega > 0:
-        raise ValueError(f"--omega must be positive, got {args.omega}")
     digits = args.digits
     params, omega = refine_hopf(model, model_params(args), args.omega, args.free, dps=digits)
     nf = first_lyapunov(model, params, omega, dps=digits, parameter=args.free)
@@ -39,7 +59,7 @@ def run_normal_form_model(args) -> int:
     out["digits"] = digits
     out["free"] = args.free
     if args.dmu is not None:
-        out["orbit_estimate"] = amplitude_estimate(nf_float, args.dmu).to_dict()
+        out["orbit_estimate"] = orbit_estimate(model, nf_float, args.dmu).to_dict()
     if args.json:
         emit_json(out)
     else:

@@ -52,6 +52,9 @@ def register(sub) -> None:
     from .model_commands import add_model_options
 
     add_model_options(p, ("--model", "--set", "--json", "--n-roots"))
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress bar on stderr (maps of 400 points or more) and, with "
+                        "--model --out, no 'wrote FILE' line; warnings still print")
     p.set_defaults(func=run)
 
 
@@ -108,7 +111,8 @@ def run(args) -> int:
     p = swarm_params(args, a_tau=False)
     check_out(args)
     res = stability_map(args.state, a_vals, t_vals, branch=branch, on_failure="mark",
-                        progress=a_vals.size * t_vals.size >= PROGRESS_MIN_POINTS, **p)
+                        progress=(a_vals.size * t_vals.size >= PROGRESS_MIN_POINTS
+                                  and not args.quiet), **p)
     failed = int((res.status == "failed").sum())
     if failed:
         print(f"ddecont stability: warning: {failed} point(s) not certified (status 'failed')",

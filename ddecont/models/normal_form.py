@@ -10,7 +10,8 @@ model's derivatives (:mod:`ddecont.models.taylor`) at the equilibrium.
   with the sign changes of ``l1`` (generalized-Hopf brackets);
 * :func:`generalized_hopf` -- a Bautin point ``l1 = 0`` on a Hopf curve, bracketed
   in float and refined by Newton in mpmath on ``(Re det Delta(i w), Im det Delta(i w), l1)``;
-* :func:`refine_hopf` -- ``(omega, p)`` of a Hopf point to ``dps`` digits.
+* :func:`refine_hopf` -- ``(omega, p)`` of a Hopf point to ``dps`` digits;
+* :func:`orbit_estimate` -- the normal-form orbit at ``mu0 + dmu`` (``dmu`` checked).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from .parse import ModelError
 from .taylor import taylor
 
 __all__ = ["first_lyapunov", "lyapunov_along", "refine_hopf", "amplitude_estimate",
-           "generalized_hopf", "hopf_curve_criticality",
+           "orbit_estimate", "generalized_hopf", "hopf_curve_criticality",
            "LyapunovAlong"]
 
 
@@ -63,6 +64,8 @@ def _params(model, params, mp):
 
 
 def _equilibrium(model, params_f, params, equilibrium, mp):
+    """The equilibrium (given, or the model's at ``params_f``), refused where the right-hand
+    side is not defined there (e.g. ``x / K`` at ``K = 0``), refined in mpmath if ``mp``."""
     tay = taylor(model)
     if equilibrium is not None:
         missing = [v for v in model.variables if v not in equilibrium]
@@ -72,6 +75,7 @@ def _equilibrium(model, params_f, params, equilibrium, mp):
     else:
         eq = model.derive().solve_equilibrium(**params_f)
         x0 = [eq[v] for v in model.variables]
+        model.derive().check_defined(params_f, eq)
     if mp:
         x0 = tay.refine_equilibrium([mpmath.mpmathify(v) for v in x0], params)
     else:
@@ -182,7 +186,10 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
-    with mpmath.workdps(int(dps) + 10):
+    from .._validation import check_finite
+    check_finite("omega", omega)
+    dps = check_dps(dps)
+    with mpmath.workdps(dps + 10):
         base = _params(model, params, True)
         eq0 = _equilibrium(model, _params(model, params, False), base, equilibrium, True)
 
@@ -194,14 +201,34 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
             d = _det(model, pv, eq, x[0], True)
             return [mpmath.re(d), mpmath.im(d)]
 
-        res = mp_newton(F, mp_fd_jacobian(F, -(int(dps) + 10) // 3), [mpmath.mpmathify(omega),
-                                                       base[parameter]], int(dps))
+        failed = f"Hopf point refinement in (omega, {parameter}) failed"
+        try:
+            res = mp_newton(F, mp_fd_jacobian(F, -(dps + 10) // 3),
+                            [mpmath.mpmathify(omega), base[parameter]], dps)
+        except ModelError as exc:     # a Newton step left the model's domain
+            raise NormalFormError(f"{failed}: a Newton step left the parameters where the "
+                                  f"model is defined ({exc}); give a closer guess") from None
         if not res.converged:
-            raise NormalFormError(f"Hopf point refinement in ({'omega'}, {parameter}) failed: "
-                                  f"{res.message}")
+            raise NormalFormError(f"{failed}: {res.message}")
         out = dict(base)
         out[parameter] = +res.x[1]
         return out, +res.x[0]
+
+
+def orbit_estimate(model, nf: HopfNormalForm, dmu):
+    """:func:`amplitude_estimate` at ``mu = mu0 + dmu`` (``mu = nf.parameter``), with ``dmu``
+    checked: finite, of supported magnitude, and ``mu0 + dmu`` a valid parameter value
+    (e.g. a positive delay).  Only the leading order as ``dmu -> 0``."""
+    from .._validation import check_magnitude
+    dmu = check_magnitude("dmu", dmu)
+    if nf.parameter is not None and nf.params:
+        mu = nf.params[nf.parameter] + dmu
+        try:
+            _params(model, {**nf.params, nf.parameter: mu}, False)
+        except (ModelError, ValueError) as exc:
+            raise ModelError(f"dmu = {dmu:g}: {nf.parameter} = {mu:g} is not a valid value "
+                             f"({exc})") from None
+    return amplitude_estimate(nf, dmu)
 
 
 class LyapunovAlong(JsonResult):
