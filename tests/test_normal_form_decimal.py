@@ -114,3 +114,22 @@ def test_generalized_hopf_refuses_bad_fixed_values(fixed, msg):
     m = DDEModel.from_string(MODEL)
     with pytest.raises((ModelError, ValueError), match=msg):
         generalized_hopf(m, "a", "c", _hopf_point(1.4), _hopf_point(1.6), fixed=fixed)
+
+
+def test_hopf_curve_criticality_takes_float_fixed_values_as_the_decimals_typed():
+    """A curve's ``fixed`` holds floats (from ``--set``): its Bautin point is that of the
+    decimals typed (0.1 is 1/10), as ``curve hopf --model`` reports it, to 30 digits."""
+    from ddecont.models.normal_form import decimal_strings, hopf_curve_criticality
+    assert decimal_strings({"g": 0.1, "b": "0.45", "n": 3}) == {"g": "0.1", "b": "0.45",
+                                                                 "n": "3.0"}
+    m = DDEModel.from_string(MODEL)
+    curve = type("Curve", (), {"p1": "a", "p2": "c", "fixed": dict(FLOATS),
+                               "points": [_hopf_point(w) for w in (1.3, 1.4, 1.6, 1.7)]})()
+    out = hopf_curve_criticality(m, curve, dps=30)
+    assert [p["criticality"] for p in out["points"]] == ["subcritical"] * 2 + ["supercritical"] * 2
+    (gh,) = out["special_points"]
+    assert gh["converged"] and gh["between"] == [1, 2]
+    with mpmath.workdps(50):
+        want = _bautin_reference(*(mpmath.mpf(STRINGS[k]) for k in ("tau", "b", "g")))
+        for name, w in zip(("omega", "a", "c"), want):
+            assert _close(gh["mp"][name], w, 30), name

@@ -71,7 +71,7 @@ def attach_curve_criticality(model, curve, *, dps: int = 30):
     view ``curve.points`` keeps its keys (``p1, p2, omega``).  Returns ``curve``.
     """
     from ..continuation.branch import SpecialPoint, Status
-    from .normal_form import generalized_hopf
+    from .normal_form import decimal_strings, generalized_hopf
 
     cs = getattr(curve, "curves", None)
     if curve.kind != "hopf" or cs is None:
@@ -92,9 +92,9 @@ def attach_curve_criticality(model, curve, *, dps: int = 30):
             signs.append(None if c in (None, "degenerate") else (1 if rec["l1"] > 0 else -1))
         return signs
 
-    # the fixed parameters as the decimals they were typed as (repr: 0.1 is "0.1", not the
-    # double nearest to it); generalized_hopf makes them mpmath numbers at its precision
-    exact = {k: repr(float(v)) for k, v in curve.fixed.items()}
+    # the fixed parameters as the decimals typed (0.1 is "0.1", not the double nearest to
+    # it); generalized_hopf makes them mpmath numbers once, at its working precision
+    exact = decimal_strings(curve.fixed)
     for c in cs.curves:
         signs = annotate(c.records)
         for i in range(len(signs) - 1):

@@ -31,7 +31,8 @@ from .parse import ModelError
 from .taylor import taylor
 
 __all__ = ["first_lyapunov", "lyapunov_along", "refine_hopf", "amplitude_estimate",
-           "orbit_estimate", "generalized_hopf", "hopf_curve_criticality",
+           "orbit_estimate", "generalized_hopf", "decimal_strings",
+           "hopf_curve_criticality",
            "LyapunovAlong"]
 
 
@@ -61,6 +62,14 @@ def _params(model, params, mp):
     for k, v in params.items():
         out[k] = mpmath.mpmathify(v)
     return out
+
+
+def decimal_strings(values: Mapping) -> dict:
+    """Values as the decimals they were typed as: a float becomes ``repr(v)``, the shortest
+    decimal that rounds to it (``0.1`` -> ``"0.1"``, not the double nearest 0.1); strings
+    and mpmath numbers are kept.  For curve parameters that came in as floats."""
+    return {k: repr(float(v)) if isinstance(v, (int, float)) and not isinstance(v, bool) else v
+            for k, v in values.items()}
 
 
 def _equilibrium(model, params_f, params, equilibrium, mp):
@@ -349,7 +358,8 @@ def generalized_hopf(model, p1: str, p2: str, point_a: Mapping, point_b: Mapping
 
 def hopf_curve_criticality(model, curve, *, dps: int = 30, eigenvector=None) -> dict:
     """``l1`` and ``criticality`` on every point of a Hopf ``ModelCurve`` and its
-    generalized-Hopf points (each sign change refined by :func:`generalized_hopf`).
+    generalized-Hopf points (each sign change refined by :func:`generalized_hopf`, the
+    curve's fixed parameters taken as the decimals typed, :func:`decimal_strings`).
 
     Returns
     -------
@@ -365,7 +375,7 @@ def hopf_curve_criticality(model, curve, *, dps: int = 30, eigenvector=None) -> 
     for i, j in along.sign_changes:
         try:
             bp = generalized_hopf(model, p1, p2, along.points[i], along.points[j], dps=dps,
-                                  fixed=curve.fixed)
+                                  fixed=decimal_strings(curve.fixed))
             rec = bp.to_dict()
         except (NormalFormError, ArithmeticError) as exc:
             a, b = along.points[i], along.points[j]
