@@ -74,6 +74,23 @@ BAD = {
     "st-set-delay-0": (ST + ["--set", "tau=0"], "delay tau must be positive"),
     "st-set-inf": (ST + ["--set", "tau=inf"], "'tau' must be finite"),
     "st-set-nan": (ST + ["--set", "r=nan"], "'r' must be finite"),
+    # not numbers at all: one line naming the flag, not argparse's usage block
+    "omega-text": (["model", "normal-form", HUTCH, "--free", "r", "--omega", "abc"],
+                   "--omega expects a number"),
+    "digits-fraction": (NF + ["--digits", "1.5"], "--digits expects an integer"),
+    "dmu-text": (NF + ["--dmu", "x"], "--dmu expects a number"),
+    "mst-n-roots-fraction": (MST + ["--n-roots", "1.5"], "--n-roots expects an integer"),
+    "st-n-roots-text": (ST + ["--n-roots", "abc"], "--n-roots expects an integer"),
+    "curve-n-fraction": (["model", "curve", "hopf", HUTCH, "--free", "r", "tau", "--range", "r",
+                          "0.5", "2", "--n", "2.5", "--quiet"], "--n expects an integer"),
+    "curve-p2-max-text": (["curve", "hopf", "--model", HUTCH, "--free", "r", "tau", "--range",
+                           "r", "0.5", "2", "--p2-max", "x", "--quiet"], "--p2-max expects"),
+    "curve-isola-grid-text": (["model", "curve", "hopf", HUTCH, "--free", "r", "tau", "--range",
+                               "r", "0.5", "2", "--isola-grid", "q", "--quiet"],
+                              "--isola-grid expects an integer"),
+    "points-digits-fraction": (["model", "points", "hopf", HUTCH, "--free", "r", "tau",
+                                "--range", "r", "0.5", "2", "--digits", "3.0", "--quiet"],
+                               "--digits expects an integer"),
 }
 
 

@@ -13,13 +13,15 @@ import sys
 
 from ._common import emit_json
 
-__all__ = ["register", "add_model_options", "run_stability_model", "run_curve_model",
-           "run_points_model", "run_derive_model", "run_equilibria_model"]
+__all__ = ["register", "add_model_options", "number_flag", "run_stability_model",
+           "run_curve_model", "run_points_model", "run_derive_model", "run_equilibria_model"]
 
 #: Largest ``--n``: every grid point runs a scan in P2 with certified root counts (about 0.1 s
 #: or more each), so 10**4 points is already hours of work.
 MAX_GRID = 10_000
 
+# numbers are kept as typed by argparse and converted by number_flag, so that a bad one is
+# refused with one line naming the flag (argparse's own error prints the usage too)
 _OPTIONS = {
     "--model": dict(metavar="FILE", help="TOML model file (see ddecont.models.file)"),
     "--set": dict(action="append", default=[], metavar="P=V",
@@ -28,16 +30,16 @@ _OPTIONS = {
     "--free": dict(nargs=2, metavar=("P1", "P2"), help="free parameters: the locus is P2(P1)"),
     "--range": dict(nargs=3, action="append", metavar=("P", "LO", "HI"),
                     help="range of a free parameter (give P1's; P2's too, in either order)"),
-    "--p2-max": dict(type=float, default=None, help="upper end of the P2 scan (default 10)"),
-    "--p2-min": dict(type=float, default=None, help="lower end of the P2 scan (default 0)"),
-    "--n": dict(type=int, default=None, help="grid points in P1 (default 25)"),
-    "--digits": dict(type=int, default=30, help="digits of the refined points (default 30)"),
-    "--n-roots": dict(type=int, default=None, metavar="K",
+    "--p2-max": dict(default=None, help="upper end of the P2 scan (default 10)"),
+    "--p2-min": dict(default=None, help="lower end of the P2 scan (default 0)"),
+    "--n": dict(default=None, help="grid points in P1 (default 25)"),
+    "--digits": dict(default=30, help="digits of the refined points (default 30)"),
+    "--n-roots": dict(default=None, metavar="K",
                       help="model stability: report the K rightmost roots (default 2, at most 500)"),
     "--envelope": dict(action="store_true",
                        help="print only the stability-deciding view (lowest P2 per P1)"),
     "--plot": dict(metavar="FILE", help="draw the result (png, svg or pdf)"),
-    "--isola-grid": dict(type=int, default=None, metavar="N",
+    "--isola-grid": dict(default=None, metavar="N",
                          help="grid points per parameter of the check for closed curves that "
                               "no scan line meets (default 17; 0: no check; a loop holding no "
                               "grid point can be missed)"),
@@ -61,6 +63,18 @@ def add_model_options(parser, names=("--model", "--set", "--json")) -> None:
     for n in names:
         if n not in have:
             parser.add_argument(n, **_OPTIONS[n])
+
+
+def number_flag(flag: str, value, kind=float):
+    """``value`` of ``flag`` (text as typed, a number, or ``None``: kept) as ``kind``
+    (``int`` or ``float``), with a one-line message naming the flag."""
+    if value is None or (isinstance(value, kind) and not isinstance(value, bool)):
+        return value
+    try:
+        return kind(value)
+    except (TypeError, ValueError):
+        what = "an integer" if kind is int else "a number"
+        raise ValueError(f"{flag} expects {what}, got {value!r}") from None
 
 
 def load_model(args):
@@ -109,7 +123,7 @@ def run_stability_model(args) -> int:
     ``rightmost``)."""
     from ..models.stability import stability
     _check_out(args)
-    k = getattr(args, "n_roots", None)
+    k = number_flag("--n-roots", getattr(args, "n_roots", None), int)
     k = 2 if k is None else k
     if not 1 <= k <= MAX_N_ROOTS:
         raise ValueError(f"parameter 'n-roots' must be an integer in 1..{MAX_N_ROOTS}, got {k}")
@@ -142,20 +156,21 @@ def _ranges(args, p1, p2):
             raise ValueError(f"--range: LO and HI must be numbers, got {lo!r} {hi!r}") from None
     if p1 not in out:
         raise ValueError(f"--range {p1} LO HI is required (the first free parameter)")
-    if p2 in out and (args.p2_min is not None or args.p2_max is not None):
+    p2_min, p2_max = number_flag("--p2-min", args.p2_min), number_flag("--p2-max", args.p2_max)
+    if p2 in out and (p2_min is not None or p2_max is not None):
         raise ValueError(f"give the range of {p2!r} by --range or by --p2-min/--p2-max, "
                          "not both")
     if p2 not in out:
-        out[p2] = (0.0 if args.p2_min is None else args.p2_min,
-                   10.0 if args.p2_max is None else args.p2_max)
+        out[p2] = (0.0 if p2_min is None else p2_min, 10.0 if p2_max is None else p2_max)
     return out
 
 
 def _curve(args):
     from ..models.analysis import stability_locus
-    if args.n is not None and not 2 <= args.n <= MAX_GRID:
+    n = number_flag("--n", args.n, int)
+    if n is not None and not 2 <= n <= MAX_GRID:
         raise ValueError(f"parameter 'n' (--n, grid points in P1) must be from 2 to {MAX_GRID}, "
-                         f"got {args.n}")
+                         f"got {n}")
     model = load_model(args)
     if not args.free:
         raise ValueError("--free P1 P2 is required")
@@ -164,7 +179,7 @@ def _curve(args):
         raise ValueError("--free: the two free parameters must differ")
     r = _ranges(args, p1, p2)
     curve = stability_locus(model, args.kind, p1, p2, r[p1], r[p2],
-                            n=25 if args.n is None else args.n, fixed=model_params(args),
+                            n=25 if n is None else n, fixed=model_params(args),
                             progress=_progress(args, "curve"), **_resume(args),
                             **_isolas(args))
     return model, curve
@@ -172,7 +187,7 @@ def _curve(args):
 
 def _isolas(args) -> dict:
     """``isolas``/``n_grid`` keywords from ``--isola-grid N`` (0: no isola check)."""
-    n = getattr(args, "isola_grid", None)
+    n = number_flag("--isola-grid", getattr(args, "isola_grid", None), int)
     if n is None:
         return {}
     if n == 0:
@@ -227,12 +242,13 @@ def run_curve_model(args) -> int:
 def run_points_model(args) -> int:
     """Codimension-two points on the locus, refined in mpmath to ``--digits``."""
     from ..models.points import refine_points
+    digits = number_flag("--digits", args.digits, int)
     model, curve = _curve(args)
     exact = dict(item.split("=", 1) for item in args.set or [])  # --set as typed: full precision
-    pts = refine_points(model, curve, args.digits, {k.strip(): v for k, v in exact.items()})
+    pts = refine_points(model, curve, digits, {k.strip(): v for k, v in exact.items()})
     if args.json:
         emit_json({"kind": curve.kind, "free": [curve.p1, curve.p2], "fixed": curve.fixed,
-                   "digits": args.digits, "points": pts})
+                   "digits": digits, "points": pts})
     else:
         for p in pts:
             print("  ".join(f"{k}={v}" for k, v in p.items()))

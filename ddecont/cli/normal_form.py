@@ -19,8 +19,13 @@ MAX_DIGITS = 1000
 
 
 def _check_flags(args) -> None:
-    """``--omega``, ``--digits`` and ``--dmu`` refused before the model is read."""
+    """``--omega``, ``--digits`` and ``--dmu`` converted (as typed) and checked before the
+    model is read."""
     from .._validation import PARAMETER_MAGNITUDE
+    from .model_commands import number_flag
+    args.omega = number_flag("--omega", args.omega)
+    args.digits = number_flag("--digits", args.digits, int)
+    args.dmu = number_flag("--dmu", args.dmu)
     w, top = args.omega, PARAMETER_MAGNITUDE
     if not (math.isfinite(w) and w > 0):
         raise ValueError(f"--omega must be a finite positive number, got {w}")
@@ -78,9 +83,9 @@ def register_normal_form(msub) -> None:
     n.add_argument("model", metavar="FILE")
     n.add_argument("--free", required=True, metavar="P",
                    help="parameter solved for with omega to locate the Hopf point")
-    n.add_argument("--omega", required=True, type=float, metavar="W",
+    n.add_argument("--omega", required=True, metavar="W",
                    help="guess of the Hopf frequency (lam = i W, W > 0)")
-    n.add_argument("--dmu", type=float, default=None, metavar="D",
+    n.add_argument("--dmu", default=None, metavar="D",
                    help="also give the normal-form orbit estimate at P = P0 + D")
     add_model_options(n, ("--set", "--json", "--digits"))
     n.set_defaults(func=run_normal_form_model)
