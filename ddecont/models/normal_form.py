@@ -10,7 +10,8 @@ model's derivatives (:mod:`ddecont.models.taylor`) at the equilibrium.
   with the sign changes of ``l1`` (generalized-Hopf brackets);
 * :func:`generalized_hopf` -- a Bautin point ``l1 = 0`` on a Hopf curve, bracketed
   in float and refined by Newton in mpmath on ``(Re det Delta(i w), Im det Delta(i w), l1)``;
-* :func:`refine_hopf` -- ``(omega, p)`` of a Hopf point to ``dps`` digits.
+* :func:`refine_hopf` -- ``(omega, p)`` of a Hopf point to ``dps`` digits;
+* :func:`orbit_estimate` -- the normal-form orbit at ``mu0 + dmu`` (``dmu`` checked).
 """
 
 from __future__ import annotations
@@ -30,13 +31,19 @@ from .parse import ModelError
 from .taylor import taylor
 
 __all__ = ["first_lyapunov", "lyapunov_along", "refine_hopf", "amplitude_estimate",
-           "generalized_hopf", "hopf_curve_criticality",
+           "orbit_estimate", "generalized_hopf", "decimal_strings",
+           "hopf_curve_criticality",
            "LyapunovAlong"]
 
 
 def _params(model, params, mp):
     """All parameters (defaults filled), validated in float (known names, finite values,
-    positive delays); mpmath numbers if ``mp``."""
+    positive delays); mpmath numbers if ``mp``.
+
+    The one conversion of parameter values: a value may be a float or int (taken
+    exactly, as mpmath does), a decimal string (``"0.1"`` is the decimal 0.1, made at
+    the current mpmath precision: call inside the working precision) or an mpmath
+    number (kept as it is)."""
     from .._validation import check_finite
     params = dict(params or {})
     extra = sorted(set(params) - set(model.parameters))
@@ -44,7 +51,7 @@ def _params(model, params, mp):
         raise ModelError(f"unknown parameter {extra[0]!r}; the model has {list(model.parameters)}")
     fl = dict(model.defaults)
     for k, v in params.items():
-        fl[k] = check_finite(k, float(mpmath.mpmathify(v)) if isinstance(v, str) else v)
+        fl[k] = check_finite(k, v)
     tay = taylor(model)
     for d, val in zip(model.delays, tay.delay_values(fl)):
         if not val > 0:
@@ -57,7 +64,17 @@ def _params(model, params, mp):
     return out
 
 
+def decimal_strings(values: Mapping) -> dict:
+    """Values as the decimals they were typed as: a float becomes ``repr(v)``, the shortest
+    decimal that rounds to it (``0.1`` -> ``"0.1"``, not the double nearest 0.1); strings
+    and mpmath numbers are kept.  For curve parameters that came in as floats."""
+    return {k: repr(float(v)) if isinstance(v, (int, float)) and not isinstance(v, bool) else v
+            for k, v in values.items()}
+
+
 def _equilibrium(model, params_f, params, equilibrium, mp):
+    """The equilibrium (given, or the model's at ``params_f``), refused where the right-hand
+    side is not defined there (e.g. ``x / K`` at ``K = 0``), refined in mpmath if ``mp``."""
     tay = taylor(model)
     if equilibrium is not None:
         missing = [v for v in model.variables if v not in equilibrium]
@@ -67,6 +84,7 @@ def _equilibrium(model, params_f, params, equilibrium, mp):
     else:
         eq = model.derive().solve_equilibrium(**params_f)
         x0 = [eq[v] for v in model.variables]
+        model.derive().check_defined(params_f, eq)
     if mp:
         x0 = tay.refine_equilibrium([mpmath.mpmathify(v) for v in x0], params)
     else:
@@ -88,8 +106,9 @@ def first_lyapunov(model, params: Mapping[str, float] | None, omega: float,
     ----------
     model : DDEModel
     params : mapping
-        Parameter values at the Hopf point (defaults fill the rest); with ``dps``,
-        strings or mpmath numbers keep their digits.
+        Parameter values at the Hopf point (defaults fill the rest): floats (taken
+        exactly), decimal strings (``"0.1"`` is the decimal 0.1, made at ``dps + 10``
+        digits with ``dps``) or mpmath numbers (kept).
     omega : float
         Hopf frequency, ``lam = i omega``; a negative value is replaced by ``|omega|``
         (the right-hand side is real, so ``-i omega`` is the conjugate root; a note says so).
@@ -125,9 +144,9 @@ def first_lyapunov(model, params: Mapping[str, float] | None, omega: float,
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
     from .._validation import check_finite
-    flipped = check_finite("omega", float(mpmath.mpmathify(omega))) < 0
+    flipped = check_finite("omega", omega) < 0
     if flipped:      # real right-hand side: -i w is the conjugate of the root i w
-        omega = -mpmath.mpmathify(omega) if isinstance(omega, str) else -omega
+        omega = omega.strip()[1:] if isinstance(omega, str) else -omega
     if dps is not None:
         dps = check_dps(dps)
     if refine is not None:
@@ -176,7 +195,10 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
-    with mpmath.workdps(int(dps) + 10):
+    from .._validation import check_finite
+    check_finite("omega", omega)
+    dps = check_dps(dps)
+    with mpmath.workdps(dps + 10):
         base = _params(model, params, True)
         eq0 = _equilibrium(model, _params(model, params, False), base, equilibrium, True)
 
@@ -188,14 +210,34 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
             d = _det(model, pv, eq, x[0], True)
             return [mpmath.re(d), mpmath.im(d)]
 
-        res = mp_newton(F, mp_fd_jacobian(F, -(int(dps) + 10) // 3), [mpmath.mpmathify(omega),
-                                                       base[parameter]], int(dps))
+        failed = f"Hopf point refinement in (omega, {parameter}) failed"
+        try:
+            res = mp_newton(F, mp_fd_jacobian(F, -(dps + 10) // 3),
+                            [mpmath.mpmathify(omega), base[parameter]], dps)
+        except ModelError as exc:     # a Newton step left the model's domain
+            raise NormalFormError(f"{failed}: a Newton step left the parameters where the "
+                                  f"model is defined ({exc}); give a closer guess") from None
         if not res.converged:
-            raise NormalFormError(f"Hopf point refinement in ({'omega'}, {parameter}) failed: "
-                                  f"{res.message}")
+            raise NormalFormError(f"{failed}: {res.message}")
         out = dict(base)
         out[parameter] = +res.x[1]
         return out, +res.x[0]
+
+
+def orbit_estimate(model, nf: HopfNormalForm, dmu):
+    """:func:`amplitude_estimate` at ``mu = mu0 + dmu`` (``mu = nf.parameter``), with ``dmu``
+    checked: finite, of supported magnitude, and ``mu0 + dmu`` a valid parameter value
+    (e.g. a positive delay).  Only the leading order as ``dmu -> 0``."""
+    from .._validation import check_magnitude
+    dmu = check_magnitude("dmu", dmu)
+    if nf.parameter is not None and nf.params:
+        mu = nf.params[nf.parameter] + dmu
+        try:
+            _params(model, {**nf.params, nf.parameter: mu}, False)
+        except (ModelError, ValueError) as exc:
+            raise ModelError(f"dmu = {dmu:g}: {nf.parameter} = {mu:g} is not a valid value "
+                             f"({exc})") from None
+    return amplitude_estimate(nf, dmu)
 
 
 class LyapunovAlong(JsonResult):
@@ -268,7 +310,9 @@ def generalized_hopf(model, p1: str, p2: str, point_a: Mapping, point_b: Mapping
         Hopf points (``{"omega": w, p1: v1, p2: v2}`` or with ``"params"``) whose ``l1``
         have opposite signs (e.g. a pair from :func:`lyapunov_along`'s ``sign_changes``).
     fixed : mapping, optional
-        Values of the other parameters (default: those of ``point_a``, then the model's).
+        Values of the other parameters (default: those of ``point_a``, then the model's):
+        floats (taken exactly), decimal strings (``"0.1"`` is the decimal 0.1) or mpmath
+        numbers, converted once at the working precision ``dps + 10``.
 
     Returns
     -------
@@ -279,40 +323,43 @@ def generalized_hopf(model, p1: str, p2: str, point_a: Mapping, point_b: Mapping
     for p in (p1, p2):
         if p not in model.parameters:
             raise ModelError(f"unknown parameter {p!r}; the model has {list(model.parameters)}")
+    dps = check_dps(dps)
     pa, wa = _split_point(model, point_a)
     pb, wb = _split_point(model, point_b)
-    base = dict(model.defaults)
-    base.update({k: v for k, v in pa.items() if k not in (p1, p2)})
-    base.update(fixed or {})
+    given = dict(pa)
+    given.update({k: v for k, v in (fixed or {}).items() if k not in (p1, p2)})
+    base_f = _params(model, given, False)
+    with mpmath.workdps(dps + 10):        # mp_newton's working precision
+        base_mp = _params(model, given, True)
 
-    def params_of(x):
-        out = dict(base)
+    def params_of(x, mp):
+        out = dict(base_mp if mp else base_f)
         out[p1], out[p2] = x[1], x[2]
         return out
 
     def h(x, mp):
-        pv = params_of(x)
         if mp:
-            eq = _equilibrium(model, {k: float(v) for k, v in pv.items()},
-                              {k: mpmath.mpmathify(v) for k, v in pv.items()}, None, True)
+            pv = params_of(x, True)
+            eq = _equilibrium(model, {k: float(v) for k, v in pv.items()}, pv, None, True)
             return _det(model, pv, eq, x[0], True)
-        pf = _params(model, pv, False)
+        pf = _params(model, params_of(x, False), False)
         return _det(model, pf, _equilibrium(model, pf, pf, None, False), float(x[0]), False)
 
     def l1(x, mp):
         if mp:
-            nf = first_lyapunov(model, params_of(x), x[0], dps=mpmath.mp.dps - 10)
+            nf = first_lyapunov(model, params_of(x, True), x[0], dps=mpmath.mp.dps - 10)
             return nf.mp["l1"]
-        return first_lyapunov(model, params_of([float(v) for v in x]), float(x[0])).l1
+        return first_lyapunov(model, params_of([float(v) for v in x], False), float(x[0])).l1
 
-    xa = [float(wa), float(pa.get(p1, base[p1])), float(pa.get(p2, base[p2]))]
-    xb = [float(wb), float(pb.get(p1, base[p1])), float(pb.get(p2, base[p2]))]
+    xa = [float(wa), float(pa.get(p1, base_f[p1])), float(pa.get(p2, base_f[p2]))]
+    xb = [float(wb), float(pb.get(p1, base_f[p1])), float(pb.get(p2, base_f[p2]))]
     return locate_generalized_hopf(h, l1, xa, xb, dps=dps, names=("omega", p1, p2))
 
 
 def hopf_curve_criticality(model, curve, *, dps: int = 30, eigenvector=None) -> dict:
     """``l1`` and ``criticality`` on every point of a Hopf ``ModelCurve`` and its
-    generalized-Hopf points (each sign change refined by :func:`generalized_hopf`).
+    generalized-Hopf points (each sign change refined by :func:`generalized_hopf`, the
+    curve's fixed parameters taken as the decimals typed, :func:`decimal_strings`).
 
     Returns
     -------
@@ -328,7 +375,7 @@ def hopf_curve_criticality(model, curve, *, dps: int = 30, eigenvector=None) -> 
     for i, j in along.sign_changes:
         try:
             bp = generalized_hopf(model, p1, p2, along.points[i], along.points[j], dps=dps,
-                                  fixed=curve.fixed)
+                                  fixed=decimal_strings(curve.fixed))
             rec = bp.to_dict()
         except (NormalFormError, ArithmeticError) as exc:
             a, b = along.points[i], along.points[j]
