@@ -380,3 +380,163 @@ def test_nicholson_normal_form_rough_guess():
         assert any(abs(tau - nich_hopf_tau(8.0, k)[0]) < 1e-8 for k in range(3))
     else:
         assert rc == 2 and "got -" not in err and ("--set" in err or "converge" in err), err
+
+
+# ============================================================================ inertial neuron
+NEURON_DEFAULTS = dict(c=0.5, a=0.4, b=-1.2, J=0.3, tau1=0.5, tau2=3.0)
+
+
+def neuron_eq(a, b, J):
+    """x* = (a + b) tanh(x*) + J, unique for a + b < 1."""
+    return brentq(lambda x: (a + b) * np.tanh(x) + J - x, -10, 10)
+
+
+def neuron_hand(c, a, b, J, tau1, tau2, x=None):
+    x = neuron_eq(a, b, J) if x is None else x
+    X0, V0, X1, V1, X2, V2 = sp.symbols("X0 V0 X1 V1 X2 V2")
+    f = [V0, -c * V0 - X0 + a * sp.tanh(X1) + b * sp.tanh(X2) + J]
+    return HandModel(f, [[X0, V0], [X1, V1], [X2, V2]], [tau1, tau2], [x, 0.0])
+
+
+def neuron_crossings(fixed, other_coef, free_coef, s, c, lo=0.05, hi=4.0):
+    """Hopf crossings on a line where the delay with coefficient ``other_coef`` is ``fixed``:
+    f(i w) = P(w) - free_coef s e^{-i w tau} with P = 1 - w^2 + i c w - other_coef s e^{-i w fixed},
+    so |P| = |free_coef s| and tau = -arg(P / (free_coef s)) / w (mod 2 pi / w)."""
+    P = lambda w: 1 - w * w + 1j * c * w - other_coef * s * np.exp(-1j * w * fixed)
+    g = lambda w: abs(P(w)) - abs(free_coef * s)
+    ws = np.linspace(1e-6, 6, 30001)
+    gv = g(ws)
+    out = []
+    for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]:
+        w = brentq(g, ws[i], ws[i + 1], xtol=1e-15)
+        base = (-np.angle(P(w) / (free_coef * s))) % (2 * np.pi) / w
+        out += [(base + 2 * np.pi * k / w, w) for k in range(20) if lo <= base + 2 * np.pi * k / w <= hi]
+    return sorted(out)
+
+
+def polyline_crossings(points, key, value, other):
+    """Where the polyline of curve points crosses ``key = value`` (linear interpolation)."""
+    out = []
+    for p, q in zip(points[:-1], points[1:]):
+        if (p[key] - value) * (q[key] - value) < 0:
+            t = (value - p[key]) / (q[key] - p[key])
+            out.append((p[other] + t * (q[other] - p[other]), p["omega"] + t * (q["omega"] - p["omega"])))
+    return out
+
+
+def test_neuron_stability_against_collocation():
+    d = _cli(["model", "stability", NEURON, "--n-roots", "4"])
+    x = neuron_eq(0.4, -1.2, 0.3)
+    assert d["equilibrium"]["x"] == pytest.approx(x, rel=1e-10) and d["equilibrium"]["v"] == 0
+    hm = neuron_hand(**NEURON_DEFAULTS)
+    assert d["unstable"] == hm.count_unstable() == 2
+    assert_same_roots([complex(*z) for z in d["rightmost"]], hm.collocation_roots()[:4], 1e-9)
+
+
+def test_neuron_hopf_curves_in_the_delay_plane():
+    """Every point is a crossing (modulus and phase conditions); every closed-form crossing of
+    sixteen lines tau1 = const and tau2 = const through the box is on a curve, and no other."""
+    d = _cli(["curve", "hopf", "--model", NEURON, "--free", "tau1", "tau2", "--range", "tau1", "0.05", "4",
+              "--range", "tau2", "0.05", "4", "--quiet"])
+    assert d["status"] == "completed"
+    c, a, b = 0.5, 0.4, -1.2
+    s = 1 / np.cosh(neuron_eq(a, b, 0.3)) ** 2
+    for curve in d["curves"]:
+        for pt in curve["points"]:
+            w, t1, t2 = pt["omega"], pt["tau1"], pt["tau2"]
+            P = 1 - w * w + 1j * c * w - b * s * np.exp(-1j * w * t2)
+            assert abs(P - a * s * np.exp(-1j * w * t1)) < 1e-9
+    n_lines = 0
+    for key, other, oc, fc in (("tau2", "tau1", b, a), ("tau1", "tau2", a, b)):
+        for v in np.linspace(0.1, 3.9, 8):
+            ref = neuron_crossings(v, oc, fc, s, c)
+            got = sorted(x for curve in d["curves"] for x in polyline_crossings(curve["points"], key, v, other))
+            assert len(got) == len(ref), (key, v, got, ref)
+            for (g, gw), (r, rw) in zip(got, ref):
+                assert g == pytest.approx(r, abs=5e-3) and gw == pytest.approx(rw, abs=5e-3)
+            n_lines += bool(ref)
+    assert n_lines >= 6                                 # the lines do meet the curves
+    hm_pts = d["curves"][0]["points"][::40]
+    for pt in hm_pts:
+        hm = neuron_hand(c, a, b, 0.3, pt["tau1"], pt["tau2"])
+        assert pt["l1"] == pytest.approx(hm.l1(pt["omega"]), rel=1e-6)
+
+
+def _neuron_bt(c=0.5, b=-1.0, tau1=0.5, tau2=3.0, dps=30):
+    """Bogdanov-Takens: s (a + b) = 1 and c + s (a tau1 + b tau2) = 0, so
+    a = -b (c + tau2)/(c + tau1), cosh^2 u = a + b, J = u - sinh u cosh u (two signs of u)."""
+    mpmath.mp.dps = dps
+    a = -mpmath.mpf(b) * (c + mpmath.mpf(tau2)) / (c + mpmath.mpf(tau1))
+    u = mpmath.acosh(mpmath.sqrt(a + b))
+    J = u - mpmath.sinh(u) * mpmath.cosh(u)
+    return a, [(J, u), (-J, -u)]
+
+
+def test_neuron_fold_curve_cusp_and_bogdanov_takens():
+    args = ["--model", NEURON, "--set", "b=-1", "--free", "J", "a", "--range", "J", "-1.5", "1.5",
+            "--range", "a", "0", "5"]
+    d = _cli(["curve", "fold"] + args + ["--quiet"])
+    assert d["status"] == "completed" and len(d["curves"]) == 1
+    pts = d["curves"][0]["points"]
+    for pt in pts:                                      # a = cosh^2 u - b, J = u - sinh u cosh u
+        u = pt["x_eq"]
+        assert pt["a"] == pytest.approx(np.cosh(u) ** 2 + 1, rel=1e-9)
+        assert pt["J"] == pytest.approx(u - np.sinh(u) * np.cosh(u), abs=1e-9)
+    ue = brentq(lambda u: u - np.sinh(u) * np.cosh(u) + 1.5, 0, 3)  # leaves through J = -1.5
+    ends = sorted([(pts[0]["J"], pts[0]["a"]), (pts[-1]["J"], pts[-1]["a"])])
+    assert np.allclose(ends, [(-1.5, np.cosh(ue) ** 2 + 1), (1.5, np.cosh(ue) ** 2 + 1)], atol=1e-8)
+    a_bt, bts = _neuron_bt()
+    sps = {s["type"]: [] for s in d["special_points"]}
+    for s in d["special_points"]:
+        sps[s["type"]].append(s)
+    assert sorted(sps) == ["bogdanov-takens", "cusp"]
+    assert np.allclose(sorted((s["J"], s["a"]) for s in sps["bogdanov-takens"]),
+                       sorted((float(J), float(a_bt)) for J, _ in bts), atol=1e-9, rtol=0)
+    assert np.allclose([(s["J"], s["a"]) for s in sps["cusp"]], [(0.0, 2.0)], atol=1e-9, rtol=0)
+    r = _cli(["points", "--kind", "fold", "--digits", "25"] + args + ["--quiet"])
+    got = sorted((p for p in r["points"] if p["type"] == "bogdanov-takens"), key=lambda p: mpmath.mpf(p["J"]))
+    mpmath.mp.dps = 30
+    for p, (J, u) in zip(got, sorted(bts, key=lambda x: x[0])):
+        assert p["converged"]
+        assert abs(mpmath.mpf(p["J"]) - J) < 1e-22 and abs(mpmath.mpf(p["a"]) - a_bt) < 1e-22
+        assert abs(mpmath.mpf(p["x_eq"]) - u) < 1e-22
+
+
+def _neuron_hopf_at(u, w0, c=0.5, b=-1.0, tau1=0.5, tau2=3.0):
+    """The Hopf point with equilibrium u (s = sech^2 u) near frequency w0: a s e^{-i w tau1} =
+    R(w) = 1 - w^2 + i c w - b s e^{-i w tau2}, so Im(R e^{i w tau1}) = 0, a = Re(R e^{i w tau1})/s."""
+    s = 1 / np.cosh(u) ** 2
+    g = lambda w: ((1 - w * w + 1j * c * w - b * s * np.exp(-1j * w * tau2)) * np.exp(1j * w * tau1)).imag
+    w = brentq(g, w0 - 0.02, w0 + 0.02, xtol=1e-15)
+    a = ((1 - w * w + 1j * c * w - b * s * np.exp(-1j * w * tau2)) * np.exp(1j * w * tau1)).real / s
+    return a, u - (a + b) * np.tanh(u), w
+
+
+def test_neuron_hopf_curves_from_bogdanov_takens_with_generalized_hopf():
+    d = _cli(["curve", "hopf", "--model", NEURON, "--set", "b=-1", "--free", "J", "a",
+              "--range", "J", "-1.5", "1.5", "--range", "a", "0", "5", "--quiet"])
+    a_bt, bts = _neuron_bt()
+    bt_set = sorted((float(J), float(a_bt)) for J, _ in bts)
+    got_bt = sorted((s["J"], s["a"]) for s in d["special_points"] if s["type"] == "bogdanov-takens")
+    assert np.allclose(got_bt, bt_set, atol=1e-8, rtol=0)
+    gh = [s for s in d["special_points"] if s["type"] == "generalized-hopf"]
+    assert len(gh) == 2
+    for curve in d["curves"]:
+        for pt in curve["points"][5:-5:30]:
+            a, J, w = _neuron_hopf_at(pt["x_eq"], pt["omega"])
+            assert (pt["a"], pt["J"], pt["omega"]) == pytest.approx((a, J, w), abs=1e-8)
+            hm = neuron_hand(0.5, pt["a"], -1.0, pt["J"], 0.5, 3.0, x=pt["x_eq"])
+            assert pt["l1"] == pytest.approx(hm.l1(pt["omega"]), rel=1e-6, abs=1e-9)
+    for s in gh:                                        # l1 = 0 located independently
+        pts = d["curves"][s["curve"]]["points"]
+        i, j = s["between"]
+        w_of = lambda u: np.interp(u, sorted([pts[i]["x_eq"], pts[j]["x_eq"]]),
+                                   [pts[i]["omega"], pts[j]["omega"]][:: 1 if pts[i]["x_eq"] < pts[j]["x_eq"] else -1])
+
+        def l1_of(u):
+            a, J, w = _neuron_hopf_at(u, w_of(u))
+            return neuron_hand(0.5, a, -1.0, J, 0.5, 3.0, x=u).l1(w)
+
+        u = brentq(l1_of, pts[i]["x_eq"], pts[j]["x_eq"], xtol=1e-13)
+        a, J, w = _neuron_hopf_at(u, w_of(u))
+        assert (s["J"], s["a"], s["omega"]) == pytest.approx((J, a, w), abs=1e-7)
