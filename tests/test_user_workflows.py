@@ -23,6 +23,7 @@ written here and checked on Wright's equation against Chow & Mallet-Paret's ampl
 ``40 (alpha - pi/2)/(3 pi - 2)``; periodic orbits against a fixed-step RK4 simulation.
 """
 
+import functools
 import json
 import os
 from contextlib import redirect_stderr, redirect_stdout
@@ -94,7 +95,18 @@ class HandModel:
         return np.eye(self.n) + sum(t * A * np.exp(-lam * t) for A, t in zip(self.A, self.taus))
 
     def det(self, lam):
-        return np.linalg.det(self.delta(lam))
+        """det Delta(lam), vectorised over an array of ``lam``."""
+        lam = np.asarray(lam, complex)
+        D = lam[..., None, None] * np.eye(self.n) - sum(
+            A * np.exp(-lam * t)[..., None, None] for A, t in zip(self.A, self.taus))
+        return np.linalg.det(D)
+
+    def with_taus(self, taus):
+        """The same linearisation with other delays (the equilibrium does not depend on them)."""
+        other = object.__new__(HandModel)
+        other.__dict__.update(self.__dict__)
+        other.taus = np.array([0.0] + list(taus))
+        return other
 
     def det_mp(self, lam):
         M = mpmath.matrix(self.n, self.n)
@@ -173,7 +185,7 @@ class HandModel:
 
 
 def winding_count(f, re_lo, re_hi, im_hi, n0=4000):
-    """Zeros of ``f`` in ``re_lo < Re < re_hi``, ``|Im| < im_hi`` by the argument principle
+    """Zeros of the vectorised ``f`` in ``re_lo < Re < re_hi``, ``|Im| < im_hi`` by the argument principle
     (each edge sampled until consecutive phase steps stay below 0.3 rad)."""
     corners = [complex(re_lo, -im_hi), complex(re_hi, -im_hi), complex(re_hi, im_hi),
                complex(re_lo, im_hi), complex(re_lo, -im_hi)]
@@ -181,7 +193,7 @@ def winding_count(f, re_lo, re_hi, im_hi, n0=4000):
     for z0, z1 in zip(corners[:-1], corners[1:]):
         n = n0
         while True:
-            v = np.array([f(z) for z in z0 + (z1 - z0) * np.linspace(0.0, 1.0, n)])
+            v = f(z0 + (z1 - z0) * np.linspace(0.0, 1.0, n))
             assert np.all(np.abs(v) > 1e-12)
             dphi = np.angle(v[1:] / v[:-1])
             if np.max(np.abs(dphi)) < 0.3:
@@ -540,3 +552,194 @@ def test_neuron_hopf_curves_from_bogdanov_takens_with_generalized_hopf():
         u = brentq(l1_of, pts[i]["x_eq"], pts[j]["x_eq"], xtol=1e-13)
         a, J, w = _neuron_hopf_at(u, w_of(u))
         assert (s["J"], s["a"], s["omega"]) == pytest.approx((J, a, w), abs=1e-7)
+
+
+# ============================================================================ Ivlev predator-prey
+IV = dict(r=1.0, K=3.0, a=1.0, g=1.0, k=0.8, d=0.3, m=0.3, tau1=0.5, tau2=2.0, tau3=0.5)
+
+
+def ivlev_eq(r=1.0, K=3.0, a=1.0, g=1.0, k=0.8, d=0.3, m=0.3, **_):
+    """Coexistence: y = (k a F(x) - d)/m and r x (1 - x/K) = a F(x) y, F = 1 - e^{-g x}."""
+    F = lambda x: 1 - np.exp(-g * x)
+    y = lambda x: (k * a * F(x) - d) / m
+    x0 = -np.log(1 - d / (k * a)) / g                  # y = 0 there
+    x = brentq(lambda x: r * x * (1 - x / K) - a * F(x) * y(x), x0, K)
+    return x, y(x)
+
+
+def ivlev_hand(z=None, **kw):
+    p = dict(IV, **kw)
+    if z is None and set(kw) <= {"tau1", "tau2", "tau3"}:
+        return _ivlev_base().with_taus([p["tau1"], p["tau2"], p["tau3"]])
+    return _ivlev_hand(z, p)
+
+
+@functools.lru_cache(maxsize=1)
+def _ivlev_base():
+    return _ivlev_hand(None, IV)
+
+
+def _ivlev_hand(z, p):
+    z = ivlev_eq(**p) if z is None else z
+    X0, Y0, X1, Y1, X2, Y2, X3, Y3 = sp.symbols("X0 Y0 X1 Y1 X2 Y2 X3 Y3")
+    r, K, a, g, k, d, m = (p[n] for n in "r K a g k d m".split())
+    f = [r * X0 * (1 - X1 / K) - a * Y0 * (1 - sp.exp(-g * X0)),
+         k * a * Y2 * (1 - sp.exp(-g * X2)) - d * Y0 - m * Y0 * Y3]
+    return HandModel(f, [[X0, Y0], [X1, Y1], [X2, Y2], [X3, Y3]], [p["tau1"], p["tau2"], p["tau3"]], z)
+
+
+def tau1_crossings(hm, lo, hi):
+    """tau1 enters Delta only through its (1, 1) entry, so det Delta = alpha + beta e^{-lam tau1}:
+    a Hopf point has |alpha(i w)| = |beta(i w)| and tau1 = -arg(-alpha/beta)/w (mod 2 pi/w)."""
+    A1 = hm.A[1]
+    assert np.count_nonzero(A1) == 1 and A1[0, 0] != 0
+
+    def ab(w):
+        lam = 1j * np.asarray(w, float)[..., None, None]
+        D = lam * np.eye(2) - hm.A[0] - sum(A * np.exp(-lam * t) for A, t in zip(hm.A[2:], hm.taus[2:]))
+        al = np.linalg.det(D)
+        return al, np.linalg.det(D - A1) - al
+
+    g = lambda w: abs(ab(w)[0]) - abs(ab(w)[1])
+    ws = np.linspace(1e-6, 5, 20001)
+    gv = g(ws)
+    out = []
+    for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]:
+        w = brentq(g, ws[i], ws[i + 1], xtol=1e-15)
+        al, be = ab(w)
+        base = (-np.angle(-al / be)) % (2 * np.pi) / w
+        out += [(base + 2 * np.pi * j / w, w) for j in range(40) if lo <= base + 2 * np.pi * j / w <= hi]
+    return sorted(out)
+
+
+def rk4_interp(f, x0, taus, h, t_end):
+    """Fixed-step RK4 for ``x' = f(x, [x(t - tau_k)])``, constant history ``x0``; delayed values
+    off the grid by 4-point Lagrange interpolation (4th order; every tau_k >= 2 h)."""
+    taus = np.asarray(taus, float)
+    assert taus.min() >= 2 * h
+    off, steps = int(np.ceil(taus.max() / h)) + 3, int(round(t_end / h))
+    buf = np.empty((off + steps + 1, len(x0)))
+    buf[: off + 1] = x0
+
+    stencil = {}
+    for c in (0.0, 0.5, 1.0):                          # x(t_i + c h - tau_k) = sum W buf[i + J]
+        q = c - taus / h
+        j = np.floor(q).astype(int)
+        s = (q - j)[:, None]
+        W = np.hstack([-s * (s - 1) * (s - 2) / 6, (s + 1) * (s - 1) * (s - 2) / 2,
+                       -(s + 1) * s * (s - 2) / 2, (s + 1) * s * (s - 1) / 6])
+        stencil[c] = (j[:, None] + np.arange(-1, 3)[None, :], W)
+
+    def delayed(i, c):
+        J, W = stencil[c]
+        return np.einsum("kl,kln->kn", W, buf[i + J])
+
+    for j in range(steps):
+        i = off + j
+        x = buf[i]
+        dm = delayed(i, 0.5)
+        k1 = f(x, delayed(i, 0.0))
+        k2 = f(x + 0.5 * h * k1, dm)
+        k3 = f(x + 0.5 * h * k2, dm)
+        k4 = f(x + h * k3, delayed(i, 1.0))
+        buf[i + 1] = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return h * np.arange(steps + 1), buf[off:]
+
+
+def ivlev_rhs(p):
+    r, K, a, g, k, d, m = (p[n] for n in "r K a g k d m".split())
+
+    def f(z, lag):                                     # lag[k] = z(t - tau_{k+1})
+        x, y = z
+        return np.array([r * x * (1 - lag[0][0] / K) - a * y * (1 - np.exp(-g * x)),
+                         k * a * lag[1][1] * (1 - np.exp(-g * lag[1][0])) - d * y - m * y * lag[2][1]])
+    return f
+
+
+def test_ivlev_equilibrium_and_stability():
+    d = _cli(["model", "stability", IVLEV, "--n-roots", "4"])
+    x, y = ivlev_eq()
+    assert (d["equilibrium"]["x"], d["equilibrium"]["y"]) == pytest.approx((x, y), rel=1e-10)
+    hm = ivlev_hand()
+    assert np.max(np.abs(hm.residual)) < 1e-12
+    assert d["unstable"] == hm.count_unstable() == 0
+    assert_same_roots([complex(*z) for z in d["rightmost"]], hm.collocation_roots()[:4], 1e-9)
+
+
+def test_ivlev_equilibria_in_tau1_every_hopf_point():
+    """Four equilibria (coexistence, (0, 0), (K, 0), (0, -d/m)); Hopf points in tau1 only where
+    tau1 enters Delta: coexistence (closed-form crossing) and (K, 0), where y' decouples and
+    x' is Hutchinson's equation (r tau1 = pi/2 + 2 pi j, omega = r)."""
+    d = _cli(["model", "equilibria", IVLEV, "--free", "tau1", "--range", "tau1", "0.1", "10", "--quiet"])
+    x, y = ivlev_eq()
+    eqs = sorted({(round(pt["x"], 8) + 0.0, round(pt["y"], 8) + 0.0) for pt in d["points"]})
+    assert np.allclose(eqs, sorted([(x, y), (0, 0), (3, 0), (0, -1)]), atol=1e-7)
+    hopf = [s for s in d["special_points"] if s["type"] == "hopf"]
+    coex = sorted((s["tau1"], s["omega"]) for s in hopf if s["x"] == pytest.approx(x))
+    ref = tau1_crossings(ivlev_hand(), 0.1, 10)
+    assert len(coex) == len(ref) >= 1 and np.allclose(coex, ref, rtol=1e-8)
+    kk = sorted((s["tau1"], s["omega"]) for s in hopf if s["x"] == pytest.approx(3.0))
+    assert np.allclose(kk, [(np.pi / 2, 1.0), (5 * np.pi / 2, 1.0)], rtol=1e-9)
+    assert len(hopf) == len(coex) + len(kk)
+    for s in hopf:
+        hm = ivlev_hand(z=(s["x"], s["y"]), tau1=s["tau1"])
+        assert s["l1"] == pytest.approx(hm.l1(s["omega"]), rel=1e-6)
+
+
+def test_ivlev_hopf_curves_in_tau1_tau2():
+    d = _cli(["curve", "hopf", "--model", IVLEV, "--free", "tau1", "tau2", "--range", "tau1", "0.1", "5",
+              "--range", "tau2", "0.1", "5", "--quiet"])
+    assert d["status"] == "completed"
+    for curve in d["curves"]:
+        for pt in curve["points"][::10]:
+            hm = ivlev_hand(tau1=pt["tau1"], tau2=pt["tau2"])
+            D = hm.delta(1j * pt["omega"])
+            assert abs(np.linalg.det(D)) < 1e-10 * np.linalg.norm(D) ** 2
+    hits = 0
+    for v in np.linspace(0.2, 4.8, 8):
+        ref = tau1_crossings(ivlev_hand(tau2=v), 0.1, 5)
+        got = sorted(x for c in d["curves"] for x in polyline_crossings(c["points"], "tau2", v, "tau1"))
+        assert len(got) == len(ref), (v, got, ref)
+        assert np.allclose(got, ref, atol=5e-3)
+        hits += len(ref)
+    assert hits >= 8
+
+
+def test_ivlev_orbits_against_rk4():
+    orb = _cli(["model", "orbits", IVLEV, "--free", "tau1", "--range", "tau1", "1", "3", "--max-steps", "12"])
+    ref = tau1_crossings(ivlev_hand(), 1, 3)
+    assert orb["hopf_points"][0]["value"] == pytest.approx(ref[0][0], rel=1e-8)
+    last = orb["points"][-1]
+    p = dict(IV, tau1=last["tau1"])
+    x, y = ivlev_eq()
+    t, Z = rk4_interp(ivlev_rhs(p), np.array([x + 0.3, y]), [p["tau1"], p["tau2"], p["tau3"]], 0.05, 900)
+    m = t > 650
+    for i, v in enumerate("xy"):
+        T, A = period_and_range(t[m], Z[m, i])
+        assert last["period"] == pytest.approx(T, rel=1e-4)
+        assert last["amplitude"][v] == pytest.approx(A, rel=1e-3)
+
+
+EQ_BUG = ("bug: the numerically solved equilibrium (models/linearization.py solve_equilibrium, "
+          "scipy root 'hybr' at its default xtol, no Newton polish) is 3.7e-12 off in x; "
+          "simulate --model fits the exponent of x - x_eq, whose offset floor biases the fit "
+          "by 4e-4 relative (RK4 here on the same window: 1e-7)")
+
+
+@pytest.mark.xfail(strict=True, reason=EQ_BUG)
+def test_ivlev_equilibrium_to_rounding():
+    mpmath.mp.dps = 30
+    F = lambda x: 1 - mpmath.exp(-x)
+    y = lambda x: (0.8 * F(x) - mpmath.mpf("0.3")) / mpmath.mpf("0.3")
+    x = mpmath.findroot(lambda x: x * (1 - x / 3) - F(x) * y(x), 1.38)
+    d = _cli(["model", "stability", IVLEV])
+    assert d["equilibrium"]["x"] == pytest.approx(float(x), rel=1e-14)
+    assert d["equilibrium"]["y"] == pytest.approx(float(y(x)), rel=1e-14)
+
+
+@pytest.mark.xfail(strict=True, reason=EQ_BUG)
+def test_ivlev_simulate_decay_rate():
+    d = _cli(["simulate", "--model", IVLEV, "--set", "tau1=1", "--t-end", "150"])
+    z = ivlev_hand(tau1=1.0).collocation_roots()[0]
+    assert d["growth_rate"] == pytest.approx(z.real, abs=1e-5)
+    assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-5)
