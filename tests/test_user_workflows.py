@@ -380,6 +380,20 @@ def test_nicholson_simulate_decay_rate():
     assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-5)
 
 
+@pytest.mark.xfail(strict=True, reason="bug: at the transcritical point p = d (x = 0 meets "
+                   "x0 ln(p/d)) model equilibria reports on the positive branch a 'fold' at "
+                   "p = 0.17499983, x = -4.8e-7 (off the branch, whose x there is -9.7e-7) with "
+                   "residual 1e-13 and status 'located': a singular defining system, accurate to "
+                   "sqrt(eps) only, reported as if exact; the x = 0 branch gets p = 0.175 exactly")
+def test_nicholson_transcritical_point_on_both_branches():
+    d = _cli(["model", "equilibria", NICHOLSON, "--free", "p", "--range", "p", "0.05", "1",
+              "--set", "tau=5", "--quiet"])
+    zero = [s for s in d["special_points"] if s["type"] == "fold"]
+    assert len(zero) == 2
+    for s in zero:                                     # lam = 0: c = d, i.e. p = d, x = 0
+        assert s["p"] == pytest.approx(ND, rel=1e-10) and abs(s["x"]) < 1e-10
+
+
 @pytest.mark.xfail(strict=True, reason="bug: model normal-form from a rough start (tau=15, "
                    "--omega 0.45, true Hopf at tau=17.79 or 4.18 with omega=0.4619) stops with "
                    "'delay tau must be positive, got -11.99' (an internal Newton iterate), "
@@ -519,7 +533,11 @@ def _neuron_hopf_at(u, w0, c=0.5, b=-1.0, tau1=0.5, tau2=3.0):
     R(w) = 1 - w^2 + i c w - b s e^{-i w tau2}, so Im(R e^{i w tau1}) = 0, a = Re(R e^{i w tau1})/s."""
     s = 1 / np.cosh(u) ** 2
     g = lambda w: ((1 - w * w + 1j * c * w - b * s * np.exp(-1j * w * tau2)) * np.exp(1j * w * tau1)).imag
-    w = brentq(g, w0 - 0.02, w0 + 0.02, xtol=1e-15)
+    ws = np.linspace(max(1e-6, w0 - 0.3), w0 + 0.3, 601)
+    gv = g(ws)
+    i = [i for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]]
+    i = min(i, key=lambda i: abs(ws[i] - w0))
+    w = brentq(g, ws[i], ws[i + 1], xtol=1e-15)
     a = ((1 - w * w + 1j * c * w - b * s * np.exp(-1j * w * tau2)) * np.exp(1j * w * tau1)).real / s
     return a, u - (a + b) * np.tanh(u), w
 
@@ -552,6 +570,41 @@ def test_neuron_hopf_curves_from_bogdanov_takens_with_generalized_hopf():
         u = brentq(l1_of, pts[i]["x_eq"], pts[j]["x_eq"], xtol=1e-13)
         a, J, w = _neuron_hopf_at(u, w_of(u))
         assert (s["J"], s["a"], s["omega"]) == pytest.approx((J, a, w), abs=1e-7)
+
+
+def test_neuron_s_shaped_branch_folds_and_subcritical_hopf():
+    """a = 3, b = -1: folds where cosh^2 x* = a + b = 2 (J = +-(sinh u cosh u - u)); the Hopf
+    points solve a(u) = 3 on the Hopf parametrisation; unstable counts by the argument principle."""
+    d = _cli(["model", "equilibria", NEURON, "--free", "J", "--range", "J", "-1.5", "1.5",
+              "--set", "b=-1", "--set", "a=3", "--quiet"])
+    for pt in d["points"]:
+        assert pt["J"] == pytest.approx(pt["x"] - 2 * np.tanh(pt["x"]), abs=1e-9) and abs(pt["v"]) < 1e-12
+    for pt in d["points"][::12]:
+        assert pt["unstable"] == neuron_hand(0.5, 3.0, -1.0, pt["J"], 0.5, 3.0, x=pt["x"]).count_unstable()
+    u = np.arccosh(np.sqrt(2.0))
+    folds = sorted((s["J"], s["x"]) for s in d["special_points"] if s["type"] == "fold")
+    assert np.allclose(folds, [(-(np.sinh(u) * np.cosh(u) - u), u), (np.sinh(u) * np.cosh(u) - u, -u)],
+                       atol=1e-9, rtol=0)
+    hopf = [s for s in d["special_points"] if s["type"] == "hopf"]
+    assert len(hopf) == 2
+    for s in hopf:
+        ux = brentq(lambda x: _neuron_hopf_at(x, s["omega"])[0] - 3.0, s["x"] - 0.01, s["x"] + 0.01,
+                    xtol=1e-14)
+        a, J, w = _neuron_hopf_at(ux, s["omega"])
+        assert (s["J"], s["x"], s["omega"]) == pytest.approx((J, ux, w), abs=1e-9)
+        l1 = neuron_hand(0.5, 3.0, -1.0, J, 0.5, 3.0, x=ux).l1(w)
+        assert l1 > 0 and s["l1"] == pytest.approx(l1, rel=1e-6) and s["criticality"] == "subcritical"
+
+
+@pytest.mark.xfail(strict=True, reason="bug: simulate --model fits the growth rate on a window that "
+                   "runs into the weakly nonlinear phase (deviation up to ~2e-2, SATURATION = 1e-2 "
+                   "in simulate/model_run.py): 0.155614 against the root 0.155424 (RK4 fit here on "
+                   "[15, 40], amplitude < 5e-4: 0.1554229)")
+def test_neuron_simulate_growth_rate():
+    d = _cli(["simulate", "--model", NEURON, "--t-end", "100"])
+    z = neuron_hand(**NEURON_DEFAULTS).collocation_roots()[0]
+    assert d["growth_rate"] == pytest.approx(z.real, abs=2e-5)
+    assert d["frequency"] == pytest.approx(abs(z.imag), abs=2e-5)
 
 
 # ============================================================================ Ivlev predator-prey
