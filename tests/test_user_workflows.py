@@ -371,6 +371,13 @@ def test_nicholson_normal_form_and_orbits_against_rk4():
     assert last["period"] == pytest.approx(T, rel=1e-5)
     assert last["amplitude"]["x"] == pytest.approx(A, rel=1e-4)
     assert last["stable"]
+    # the leading non-trivial multiplier: successive maxima approach the orbit's by that factor
+    x = X[:, 0, 0]
+    i = np.where((x[1:-1] > x[:-2]) & (x[1:-1] >= x[2:]))[0] + 1
+    M = x[i] - (x[i - 1] - x[i + 1]) ** 2 / (8 * (x[i - 1] - 2 * x[i] + x[i + 1]))
+    ratio = np.median(((M[1:] - M[-1]) / (M[:-1] - M[-1]))[30:45])
+    mu = last["multipliers"][0]
+    assert mu[1] == 0 and mu[0] == pytest.approx(ratio, abs=3e-3)
 
 
 def test_nicholson_simulate_decay_rate():
@@ -396,13 +403,14 @@ def test_nicholson_transcritical_point_on_both_branches():
 
 @pytest.mark.xfail(strict=True, reason="bug: model normal-form from a rough start (tau=15, "
                    "--omega 0.45, true Hopf at tau=17.79 or 4.18 with omega=0.4619) stops with "
-                   "'delay tau must be positive, got -11.99' (an internal Newton iterate), "
-                   "a message the user cannot act on")
+                   "'delay tau must be positive, got -11.99': refine_hopf's undamped mp_newton "
+                   "(models/normal_form.py) steps out of the domain and the ModelError of the "
+                   "iterate escapes; a message the user cannot act on")
 def test_nicholson_normal_form_rough_guess():
     rc, out, err = _run(["model", "normal-form", NICHOLSON, "--free", "tau", "--omega", "0.45",
                          "--set", "p=8"])
     if rc == 0:
-        tau = json.loads(out)["parameters"]["tau"] if "parameters" in json.loads(out) else None
+        tau = json.loads(out)["hopf"]["tau"]
         assert any(abs(tau - nich_hopf_tau(8.0, k)[0]) < 1e-8 for k in range(3))
     else:
         assert rc == 2 and "got -" not in err and ("--set" in err or "converge" in err), err
