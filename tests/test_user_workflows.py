@@ -305,7 +305,9 @@ def test_nicholson_equilibria_in_p_hopf_points_closed_form():
             NX0 * np.log(pt["p"] / ND), rel=1e-9)
     hopf = [s for s in d["special_points"] if s["type"] == "hopf"]
     # x = 0: i w + d = p e^{-i w tau}: w = sqrt(p^2 - d^2), w tau = 2 pi k - atan2(w, d)
-    g0 = lambda p, k: np.sqrt(p * p - ND * ND) * tau + np.arctan2(np.sqrt(p * p - ND * ND), ND) - 2 * np.pi * k
+    def g0(p, k):
+        w = np.sqrt(p * p - ND * ND)
+        return w * tau + np.arctan2(w, ND) - 2 * np.pi * k
     ref0 = [brentq(g0, ND + 1e-12, 1e3, args=(k,)) for k in range(1, 40)]
     ref0 = [p for p in ref0 if 0.5 < p < 20]
     # x* = x0 ln(p/d): tau_k(p) = tau
@@ -385,6 +387,22 @@ def test_nicholson_simulate_decay_rate():
     z = nich_roots(8.0, 3.0)[0]
     assert d["growth_rate"] == pytest.approx(z.real, abs=1e-5)
     assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-5)
+
+
+@pytest.mark.xfail(strict=True, reason="bug: model stability --n-roots 3 at p = 0.47569932, "
+                   "tau = 5 (p near d e, where the delayed coefficient c = -7e-12 nearly vanishes; "
+                   "roots -0.175, -5.4635, -5.4697 +- 1.305i by Lambert W) exits 2, as for bad "
+                   "input, with 'spectral proposals (... 1 of 3 roots resolved, N = 384) disagree "
+                   "with the certified count 0 ... or fall short of 3' (roots/spectral.py): "
+                   "neither the roots nor a message the user can act on")
+def test_nicholson_stability_where_the_delayed_coefficient_nearly_vanishes():
+    rc, out, err = _run(["model", "stability", NICHOLSON, "--set", "p=0.47569932", "--set", "tau=5",
+                         "--n-roots", "3"])
+    if rc == 0:
+        assert_same_roots([complex(*z) for z in json.loads(out)["rightmost"]],
+                          nich_roots(0.47569932, 5.0)[:3], 1e-8)
+    else:
+        assert rc == 1 or "--n-roots" in err, err
 
 
 @pytest.mark.xfail(strict=True, reason="bug: at the transcritical point p = d (x = 0 meets "
@@ -484,7 +502,8 @@ def test_neuron_hopf_curves_in_the_delay_plane():
     for key, other, oc, fc in (("tau2", "tau1", b, a), ("tau1", "tau2", a, b)):
         for v in np.linspace(0.1, 3.9, 8):
             ref = neuron_crossings(v, oc, fc, s, c)
-            got = sorted(x for curve in d["curves"] for x in polyline_crossings(curve["points"], key, v, other))
+            got = sorted(x for curve in d["curves"]
+                         for x in polyline_crossings(curve["points"], key, v, other))
             assert len(got) == len(ref), (key, v, got, ref)
             for (g, gw), (r, rw) in zip(got, ref):
                 assert g == pytest.approx(r, abs=5e-3) and gw == pytest.approx(rw, abs=5e-3)
@@ -568,8 +587,8 @@ def test_neuron_hopf_curves_from_bogdanov_takens_with_generalized_hopf():
     for s in gh:                                        # l1 = 0 located independently
         pts = d["curves"][s["curve"]]["points"]
         i, j = s["between"]
-        w_of = lambda u: np.interp(u, sorted([pts[i]["x_eq"], pts[j]["x_eq"]]),
-                                   [pts[i]["omega"], pts[j]["omega"]][:: 1 if pts[i]["x_eq"] < pts[j]["x_eq"] else -1])
+        ends = sorted([(pts[i]["x_eq"], pts[i]["omega"]), (pts[j]["x_eq"], pts[j]["omega"])])
+        w_of = lambda u: np.interp(u, [e[0] for e in ends], [e[1] for e in ends])
 
         def l1_of(u):
             a, J, w = _neuron_hopf_at(u, w_of(u))
@@ -784,7 +803,7 @@ def test_ivlev_orbits_against_rk4():
 EQ_BUG = ("bug: the numerically solved equilibrium (models/linearization.py solve_equilibrium, "
           "scipy root 'hybr' at its default xtol, no Newton polish) is 3.7e-12 off in x; "
           "simulate --model fits the exponent of x - x_eq, whose offset floor biases the fit "
-          "by 4e-4 relative (RK4 here on the same window: 1e-7)")
+          "by 2e-4 relative at --t-end 100 (RK4 here, same window: 1e-7)")
 
 
 @pytest.mark.xfail(strict=True, reason=EQ_BUG)
@@ -800,7 +819,7 @@ def test_ivlev_equilibrium_to_rounding():
 
 @pytest.mark.xfail(strict=True, reason=EQ_BUG)
 def test_ivlev_simulate_decay_rate():
-    d = _cli(["simulate", "--model", IVLEV, "--set", "tau1=1", "--t-end", "150"])
+    d = _cli(["simulate", "--model", IVLEV, "--set", "tau1=1", "--t-end", "100"])
     z = ivlev_hand(tau1=1.0).collocation_roots()[0]
     assert d["growth_rate"] == pytest.approx(z.real, abs=1e-5)
     assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-5)
