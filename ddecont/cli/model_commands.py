@@ -115,6 +115,8 @@ def run_stability_model(args) -> int:
     else:
         print(f"{'stable' if res.stable else 'unstable'}: {res.unstable} unstable root(s); "
               f"rightmost {', '.join(f'{z:.8g}' for z in res.rightmost)}")
+        if res.note:
+            print(res.note)
     return 0
 
 

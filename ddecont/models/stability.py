@@ -19,15 +19,20 @@ class ModelStability(JsonResult):
     Attributes: ``stable`` (bool), ``unstable`` (roots with ``Re lam > 0``),
     ``on_axis`` (other roots on the axis), ``rightmost`` (complex roots,
     rightmost first, neutral roots excluded), ``params``, ``equilibrium``,
-    ``equilibrium_kind``, ``neutral_roots``.
+    ``equilibrium_kind``, ``neutral_roots``; ``roots_exist`` (``None``, or where the
+    characteristic function is a polynomial at ``params``, how many non-neutral roots it
+    has with multiplicity) and ``note`` (why fewer roots than asked are listed, or empty).
     """
 
-    def __init__(self, stable, unstable, on_axis, rightmost, params, equilibrium, kind, neutral):
+    def __init__(self, stable, unstable, on_axis, rightmost, params, equilibrium, kind, neutral,
+                 roots_exist=None, note=""):
         self.stable, self.unstable, self.on_axis = bool(stable), int(unstable), list(on_axis)
         self.rightmost = [complex(z) for z in rightmost]
         self.params, self.equilibrium = dict(params), dict(equilibrium)
         self.equilibrium_kind = kind
         self.neutral_roots = list(neutral)
+        self.roots_exist = None if roots_exist is None else int(roots_exist)
+        self.note = str(note)
 
     def __repr__(self):
         r = ", ".join(f"{z:.6g}" for z in self.rightmost[:3])
@@ -40,7 +45,8 @@ class ModelStability(JsonResult):
                 "on_axis": [[c(complex(z)), k] for z, k in self.on_axis],
                 "rightmost": [c(z) for z in self.rightmost], "params": self.params,
                 "equilibrium": self.equilibrium, "equilibrium_kind": self.equilibrium_kind,
-                "neutral_roots": [[c(complex(z)), k] for z, k in self.neutral_roots]}
+                "neutral_roots": [[c(complex(z)), k] for z, k in self.neutral_roots],
+                "roots_exist": self.roots_exist, "note": self.note}
 
 
 def stability(model, n_rightmost: int = 2, *, params=None, **kw) -> ModelStability:
@@ -54,7 +60,9 @@ def stability(model, n_rightmost: int = 2, *, params=None, **kw) -> ModelStabili
     (Chebyshev collocation of the linearisation, each root Newton-polished on
     ``det Delta`` and the list checked against certified counts); the count is
     the certified :func:`~ddecont.roots.count_unstable`.  Exactly
-    ``n_rightmost`` roots are returned, however far left they lie.
+    ``n_rightmost`` roots are returned, however far left they lie -- unless the
+    characteristic function is a polynomial at ``params`` (no delayed term survives) with
+    fewer distinct roots: then all of them, and ``roots_exist``/``note`` say so.
     """
     from ..roots import count_unstable
     from ..roots.spectral import rightmost_roots
@@ -63,9 +71,8 @@ def stability(model, n_rightmost: int = 2, *, params=None, **kw) -> ModelStabili
     d = model.derive()
     vals = d.point(merge_params(params, kw))
     cnt = count_unstable(d.cf, params=vals)
-    roots = rightmost_roots(*delay_matrices(d, vals), n_rightmost, cf=d.cf, params=vals).roots
-    order = range(len(roots))
+    res = rightmost_roots(*delay_matrices(d, vals), n_rightmost, cf=d.cf, params=vals)
     eq = d.solve_equilibrium({p: vals[p] for p in model.parameters})
-    return ModelStability(cnt.stable, cnt.count, cnt.on_axis, [roots[i] for i in order],
+    return ModelStability(cnt.stable, cnt.count, cnt.on_axis, res.roots,
                           {p: vals[p] for p in model.parameters}, eq, d.equilibrium_kind,
-                          cnt.neutral_roots_divided)
+                          cnt.neutral_roots_divided, res.roots_exist, res.note)

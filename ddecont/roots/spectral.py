@@ -33,13 +33,25 @@ Its eigenvalues converge spectrally (geometrically in ``N``) to the roots of
    disagrees, :class:`~ddecont.errors.RootCountError` is raised.  The count
    reported is always the certified one.
 
+Proposals are polished as :mod:`~ddecont.roots.spectral_polish` describes: a
+cluster of ``m`` proposals (a multiple root) by Newton with multiplicity ``m``, the
+multiplicity certified by a small-disc count; a simple root of a real system whose
+imaginary part is below its certified error bound is reported real (``Im = 0``).
+
+Where ``det Delta`` is a polynomial in ``lam`` at the given values
+(:func:`~ddecont.roots.delay_free.determinant_polynomial`: every delayed matrix zero,
+or delayed terms cancelling), there are only its ``n`` roots: they are all reported
+(fewer than ``K`` when ``K > n``, with ``roots_exist`` and a ``note``), polished from the
+companion matrix's eigenvalues, and the count is certified twice -- by
+:func:`~ddecont.roots.polynomial.count_polynomial_unstable` and by the
+argument-principle count -- which must agree.
+
 Neutral roots of ``cf`` (forced by symmetries and divided out of ``cf``) are
 removed from the list, as everywhere in the engine.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -48,35 +60,18 @@ import numpy as np
 from .._result import JsonResult
 from ..characteristic import SHIFT_PARAMETER, shifted_function
 from ..errors import RootCountError
-from .newton import newton_ratio
+from .delay_free import determinant_polynomial
+from .polynomial import count_polynomial_unstable
+from .spectral_polish import (NEWTON_MAXIT, NEWTON_TOL, check_system, polish_root,
+                              polished_set, snap_real)
 from .unstable import AXIS_TOL, count_unstable
 
 __all__ = ["chebyshev_generator", "spectral_eigenvalues", "polish_root", "rightmost_roots",
-           "SpectralRoots", "N_INITIAL", "N_MAX"]
+           "SpectralRoots", "N_INITIAL", "N_MAX", "NEWTON_TOL", "NEWTON_MAXIT"]
 
 #: Chebyshev degree tried first, and the largest tried.
 N_INITIAL = 24
 N_MAX = 384
-#: Newton: relative step at which a root counts as converged, and iterations allowed.
-NEWTON_TOL = 1e-13
-NEWTON_MAXIT = 40
-
-
-def _check_system(A0, delays, matrices):
-    A0 = np.atleast_2d(np.asarray(A0, dtype=complex))
-    n = A0.shape[0]
-    if A0.shape != (n, n) or not np.all(np.isfinite(A0)):
-        raise ValueError("A0 must be a finite square matrix")
-    delays = [float(t) for t in delays]
-    mats = [np.atleast_2d(np.asarray(A, dtype=complex)) for A in matrices]
-    if len(mats) != len(delays):
-        raise ValueError("one matrix per delay is needed")
-    for t, A in zip(delays, mats):
-        if not (math.isfinite(t) and t > 0):
-            raise ValueError(f"delays must be finite and positive, got {t!r}")
-        if A.shape != (n, n) or not np.all(np.isfinite(A)):
-            raise ValueError("each delayed matrix must be finite and of A0's shape")
-    return A0, delays, mats
 
 
 def _cheb(N: int):
@@ -108,7 +103,7 @@ def _lagrange_row(x, t):
 
 def chebyshev_generator(A0, delays, matrices, N: int) -> np.ndarray:
     """The collocation matrix of the infinitesimal generator (module docstring), ``n(N+1)`` square."""
-    A0, delays, mats = _check_system(A0, delays, matrices)
+    A0, delays, mats = check_system(A0, delays, matrices)
     n = A0.shape[0]
     tmax = max(delays) if delays else 1.0
     x, D = _cheb(int(N))
@@ -123,41 +118,10 @@ def chebyshev_generator(A0, delays, matrices, N: int) -> np.ndarray:
 
 def spectral_eigenvalues(A0, delays, matrices, N: int = N_INITIAL) -> np.ndarray:
     """Eigenvalues of :func:`chebyshev_generator` (uncertified approximations of the roots of (1))."""
-    A0, delays, mats = _check_system(A0, delays, matrices)
+    A0, delays, mats = check_system(A0, delays, matrices)
     if not delays:
         return np.linalg.eigvals(A0)
     return np.linalg.eigvals(chebyshev_generator(A0, delays, mats, N))
-
-
-def polish_root(z, A0, delays, matrices, *, tol: float = NEWTON_TOL, maxit: int = NEWTON_MAXIT,
-                multiplicity: int = 1):
-    """Newton on ``det Delta``: ``(root, converged)`` from the start ``z``.
-
-    The step is ``multiplicity / tr(Delta^-1 Delta')`` (Newton for a root of that multiplicity,
-    :func:`~ddecont.roots.newton.newton_ratio`); a singular ``Delta(z)`` makes ``z`` a root to
-    working precision (converged), a non-finite ``Delta`` (a spurious far-left proposal
-    overflowing) or a vanishing trace does not converge.
-    """
-    A0, delays, mats = _check_system(A0, delays, matrices)
-    eye = np.eye(A0.shape[0])
-    with np.errstate(all="ignore"):
-        res = newton_ratio(lambda w: _det_ratio(w, A0, delays, mats, eye), complex(z),
-                           multiplicity=multiplicity, tol=tol, maxit=maxit)
-    return res.root, res.converged
-
-
-def _det_ratio(z, A0, delays, mats, eye):
-    """``(1, tr(Delta(z)^-1 Delta'(z)))``: ``det Delta / (det Delta)'`` as a quotient."""
-    n = eye.shape[0]
-    e = [np.exp(-z * t) for t in delays]
-    Dl = z * eye - A0 - sum((A * ei for A, ei in zip(mats, e)), np.zeros((n, n)))
-    Dp = eye + sum((t * A * ei for t, A, ei in zip(delays, mats, e)), np.zeros((n, n)))
-    if not (np.all(np.isfinite(Dl)) and np.all(np.isfinite(Dp))):
-        return math.nan, math.nan
-    try:
-        return 1, np.trace(np.linalg.solve(Dl, Dp))
-    except np.linalg.LinAlgError:
-        return 0, 1  # Delta(z) singular: z is a root to working precision
 
 
 @dataclass
@@ -180,8 +144,16 @@ class SpectralRoots(JsonResult):
     neutral : list of (complex, int)
         Neutral roots removed.
     multiplicities : list of int
-        Multiplicity of each root (the number of proposals converging to it); ``roots``
+        Multiplicity of each root (the number of proposals converging to it, certified by
+        a small-disc count for a cluster, :mod:`~ddecont.roots.spectral_polish`); ``roots``
         lists distinct roots, the counts are with multiplicity.
+    roots_exist : int or None
+        When ``det Delta`` is a polynomial at these values
+        (:func:`~ddecont.roots.delay_free.determinant_polynomial`): how many roots it has
+        besides the neutral ones, with multiplicity (all of them are in ``roots`` when
+        fewer than ``k`` exist); ``None`` when there are infinitely many.
+    note : str
+        Why fewer than ``k`` roots are listed (empty otherwise).
     """
 
     roots: list
@@ -191,6 +163,8 @@ class SpectralRoots(JsonResult):
     nodes: int
     neutral: list = field(default_factory=list)
     multiplicities: list = field(default_factory=list)
+    roots_exist: int | None = None
+    note: str = ""
 
     @property
     def stable(self) -> bool:
@@ -202,51 +176,8 @@ class SpectralRoots(JsonResult):
                 "on_axis": [[c(z), k] for z, k in self.on_axis],
                 "certified_list": self.certified_list, "nodes": self.nodes,
                 "multiplicities": list(self.multiplicities),
-                "neutral": [[c(z), k] for z, k in self.neutral]}
-
-
-def _polished_set(eigs, A0, delays, mats, neutral, keep: int):
-    """Polish the ``keep`` rightmost proposals: ``[(root, multiplicity)]`` minus neutral roots.
-
-    Proposals converging to one root count as its multiplicity (a semisimple multiple root,
-    e.g. of a determinant that is a square, appears that many times among the eigenvalues);
-    such a root is re-polished by Newton's step times the multiplicity (quadratic again).
-    """
-    order = np.lexsort((-eigs.imag, -eigs.real))
-    found: list = []
-    for z0 in eigs[order][:keep]:
-        z, ok = polish_root(z0, A0, delays, mats)
-        if not ok or not np.isfinite(z):
-            continue
-        if abs(z - z0) > 0.1 * (1.0 + abs(z0)):  # jumped to another root: its own proposal finds it
-            continue
-        hit = next((r for r in found if abs(z - r[0]) <= 1e-7 * (1.0 + abs(z))), None)
-        if hit is not None:
-            hit[1] += 1
-            continue
-        found.append([z, 1])
-    for r in found:
-        if r[1] > 1:
-            r[0], _ = polish_root(r[0], A0, delays, mats, multiplicity=r[1])
-    left = {i: k for i, (_, k) in enumerate(neutral)}
-    roots = []
-    for z, m in found:
-        hit = next((i for i, (ln, _) in enumerate(neutral)
-                    if left[i] > 0 and abs(z - ln) <= 1e-6 * (1.0 + abs(ln))), None)
-        if hit is not None:
-            used = min(m, left[hit])
-            left[hit] -= used
-            m -= used
-            if m == 0:
-                continue
-        roots.append((z, m))
-    roots.sort(key=lambda r: _order(r[0]))
-    return roots
-
-
-def _order(z):
-    """Decreasing real part (ties to 10 digits: conjugate pairs), then decreasing imaginary part."""
-    return (-float(f"{z.real:.10e}"), -z.imag)
+                "neutral": [[c(z), k] for z, k in self.neutral],
+                "roots_exist": self.roots_exist, "note": self.note}
 
 
 def _cut(roots, k):
@@ -272,9 +203,12 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
     matrices : sequence of (n, n) array_like
         ``A_k``, one per delay.
     k : int
-        Number of roots reported (fewer only for an ODE with fewer than ``k``
-        eigenvalues; otherwise ``N`` grows until ``k`` roots are resolved, or
-        :class:`~ddecont.errors.RootCountError`).
+        Number of roots reported.  Fewer only where ``det Delta`` is a polynomial at these
+        values (an ODE, every delayed matrix zero, or delayed terms that cancel:
+        :func:`~ddecont.roots.delay_free.determinant_polynomial`) and has fewer than ``k``
+        distinct roots: then all of them, with ``roots_exist`` and ``note`` saying so.
+        Otherwise ``N`` grows until ``k`` roots are resolved, or
+        :class:`~ddecont.errors.RootCountError` names what failed.
     cf : CharacteristicFunction
         ``det Delta`` as a characteristic function (neutral roots declared);
         its :func:`count_unstable` at ``params`` is the certified count.
@@ -294,25 +228,29 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
     """
     if cf is None:
         raise ValueError("rightmost_roots needs the characteristic function 'cf' to certify")
-    A0, delays, mats = _check_system(A0, delays, matrices)
+    sys_ = check_system(A0, delays, matrices)
+    A0, delays, mats = sys_
     k = int(k)
     if k < 1:
         raise ValueError(f"parameter 'k' (number of roots) must be at least 1, got {k}")
     params = dict(params or {})
     cnt = count_unstable(cf, params=params)
     neutral = [(complex(z), m) for z, m in cf.neutral(params)]
+    poly = determinant_polynomial(A0, delays, mats)
+    if poly is not None:
+        return _finite_roots(poly, sys_, k, cnt, neutral, params)
     tol = AXIS_TOL * cnt.radius
     n_axis = sum(m for _, m in cnt.on_axis)
     n = A0.shape[0]
-    N, last = max(int(n_nodes), -(-(2 * k + 8) // n)), None
+    N = max(int(n_nodes), -(-(2 * k + 8) // n))
     while True:
         eigs = spectral_eigenvalues(A0, delays, mats, N)
         need = k + cnt.count + n_axis + sum(m for _, m in neutral) + 4
-        found = _polished_set(eigs, A0, delays, mats, neutral, max(2 * need, need + 8))
+        found = polished_set(eigs, sys_, neutral, max(2 * need, need + 8))
         roots = [z for z, _ in found]
         n_right = sum(m for z, m in found if z.real > tol)
         n_on = sum(m for z, m in found if abs(z.real) <= tol)
-        ok = n_right == cnt.count and n_on >= n_axis and (len(roots) >= k or not delays)
+        ok = n_right == cnt.count and n_on >= n_axis and len(roots) >= k
         certified = False
         if ok and certify_list:
             x = _cut(roots, k)
@@ -324,17 +262,56 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
                 certified = ok
             elif x is not None:
                 certified = True  # the cut lies right of the axis: the certified count covers it
-            elif len(roots) < k and not delays:
-                certified = True  # an ODE: every root is an eigenvalue of A0
         if ok:
-            return SpectralRoots(roots[:k], cnt.count, list(cnt.on_axis), certified, N, neutral,
-                                 [m for _, m in found[:k]])
-        last = (n_right, n_on)
-        if not delays or 2 * N > max_nodes:
-            raise RootCountError(
-                f"spectral proposals ({last[0]} with Re lam > 0, {last[1]} on the axis, "
-                f"{len(roots)} of {k} roots resolved, N = {N}) disagree with the certified "
-                f"count {cnt.count} (on axis {n_axis}) or fall short of {k} at {params}")
+            mult = [m for _, m in found[:k]]
+            return SpectralRoots(snap_real(roots[:k], mult, sys_), cnt.count, list(cnt.on_axis),
+                                 certified, N, neutral, mult)
+        if 2 * N > max_nodes:
+            raise RootCountError(_failure(n_right, n_on, len(roots), k, N, cnt, n_axis, params))
         N *= 2
 
 
+def _failure(n_right, n_on, n_roots, k, N, cnt, n_axis, params) -> str:
+    """The message of a collocation that never agreed, naming what failed."""
+    if n_right == cnt.count and n_on >= n_axis:
+        return (f"only {n_roots} of the {k} requested roots were resolved by spectral "
+                f"collocation at the largest Chebyshev degree N = {N} (the others lie too far "
+                f"left, or are too ill-conditioned, for it); ask for fewer roots at {params}")
+    return (f"spectral proposals ({n_right} with Re lam > 0, {n_on} on the axis, N = {N}) "
+            f"disagree with the certified count {cnt.count} (on axis {n_axis}) at {params}")
+
+
+def _finite_roots(poly, s, k, cnt, neutral, params) -> SpectralRoots:
+    """All roots when ``det Delta`` is the polynomial ``poly``: companion roots polished on
+    ``det Delta``, the count certified twice (:func:`count_polynomial_unstable` of ``poly``
+    with the neutral roots divided out, and the argument-principle ``cnt``)."""
+    c = poly.real if s.real else poly
+    for ln, m in neutral:
+        for _ in range(m):
+            c, rem = np.polydiv(c, np.array([1.0, -ln]) if np.iscomplexobj(c) or ln.imag
+                                else np.array([1.0, -ln.real]))
+            if abs(rem[-1]) > 1e-8 * np.abs(poly).sum():
+                raise RootCountError(f"the declared neutral root {ln:.6g} is not a root of the "
+                                     f"polynomial det Delta at {params}")
+    with np.errstate(invalid="ignore", divide="ignore"):  # 0/0 margins of on-axis roots
+        pc = count_polynomial_unstable(c)
+    n_axis = sum(m for _, m in cnt.on_axis)
+    d = len(c) - 1
+    found = polished_set(np.roots(poly), s, neutral, len(poly) - 1)
+    tol = AXIS_TOL * cnt.radius
+    n_right = sum(m for z, m in found if z.real > tol)
+    n_on = sum(m for z, m in found if abs(z.real) <= tol)
+    total = sum(m for _, m in found)
+    if not (pc.count == cnt.count == n_right and len(pc.on_axis) == n_axis <= n_on and total == d):
+        raise RootCountError(
+            f"det Delta is a polynomial of degree {d} (neutral roots divided out) at {params}, "
+            f"but its counts disagree: polynomial count {pc.count} ({len(pc.on_axis)} on the "
+            f"axis), argument principle {cnt.count} ({n_axis}), polished roots {n_right} right "
+            f"of the axis and {total} in all")
+    mult = [m for _, m in found[:k]]
+    roots = snap_real([z for z, _ in found[:k]], mult, s)
+    note = "" if len(found) >= k else (
+        f"det Delta is a polynomial of degree {d} in lam here (no delayed term survives): "
+        f"only {len(found)} distinct root(s), {d} with multiplicity, exist"
+        + (" besides the neutral ones" if neutral else "") + f"; {k} were asked for")
+    return SpectralRoots(roots, cnt.count, list(cnt.on_axis), True, 0, neutral, mult, d, note)
