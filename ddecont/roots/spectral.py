@@ -140,7 +140,8 @@ class SpectralRoots(JsonResult):
     certified_list : bool
         Whether the roots were certified to be the ``k`` rightmost ones.
     nodes : int
-        Chebyshev degree ``N`` that gave agreement.
+        Chebyshev degree ``N`` that gave agreement (0 where ``det Delta`` is a polynomial:
+        no collocation).
     neutral : list of (complex, int)
         Neutral roots removed.
     multiplicities : list of int
@@ -273,6 +274,9 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
 
 def _failure(n_right, n_on, n_roots, k, N, cnt, n_axis, params) -> str:
     """The message of a collocation that never agreed, naming what failed."""
+    if n_right == cnt.count and n_on >= n_axis and n_roots >= k:
+        return (f"the {k} rightmost roots found by spectral collocation (N = {N}) are not "
+                f"certified: the count right of the cut after the {k}-th disagrees at {params}")
     if n_right == cnt.count and n_on >= n_axis:
         return (f"only {n_roots} of the {k} requested roots were resolved by spectral "
                 f"collocation at the largest Chebyshev degree N = {N} (the others lie too far "
@@ -311,7 +315,8 @@ def _finite_roots(poly, s, k, cnt, neutral, params) -> SpectralRoots:
     mult = [m for _, m in found[:k]]
     roots = snap_real([z for z, _ in found[:k]], mult, s)
     note = "" if len(found) >= k else (
-        f"det Delta is a polynomial of degree {d} in lam here (no delayed term survives): "
+        f"det Delta is a polynomial of degree {d} in lam here (no exp(-lam tau) term survives "
+        f"in it): "
         f"only {len(found)} distinct root(s), {d} with multiplicity, exist"
         + (" besides the neutral ones" if neutral else "") + f"; {k} were asked for")
     return SpectralRoots(roots, cnt.count, list(cnt.on_axis), True, 0, neutral, mult, d, note)

@@ -149,9 +149,16 @@ def _det_and_derivative(z, s: DelaySystem):
 def disc_count(center, radius, s: DelaySystem):
     """Certified number of zeros of ``det Delta`` in ``|lam - center| < radius``; None if the
     count cannot be certified (a zero on or near the circle)."""
+    last: list = [None, None]
+
+    def both(z):  # count_zeros asks for f(z), then f'(z) at the same points: compute once
+        if last[0] is not z:
+            last[:] = [z, _det_and_derivative(z, s)]
+        return last[1]
+
     try:
-        return count_zeros(lambda z: _det_and_derivative(z, s)[0], Circle(center, radius),
-                           lambda z: _det_and_derivative(z, s)[1], n_initial=DISC_SAMPLES).count
+        return count_zeros(lambda z: both(z)[0], Circle(center, radius), lambda z: both(z)[1],
+                           n_initial=DISC_SAMPLES).count
     except (RootCountError, ValueError):
         return None
 
