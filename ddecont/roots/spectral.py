@@ -247,7 +247,8 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
     while True:
         eigs = spectral_eigenvalues(A0, delays, mats, N)
         need = k + cnt.count + n_axis + sum(m for _, m in neutral) + 4
-        found = polished_set(eigs, sys_, neutral, max(2 * need, need + 8))
+        found = polished_set(eigs, sys_, neutral, max(2 * need, need + 8), first=k,
+                             right_of=-tol)
         roots = [z for z, _ in found]
         n_right = sum(m for z, m in found if z.real > tol)
         n_on = sum(m for z, m in found if abs(z.real) <= tol)

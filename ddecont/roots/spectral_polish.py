@@ -16,8 +16,10 @@ generator, or a polynomial's companion matrix) become roots by Newton's method o
   times the cluster's spread (at least ``1e-6 (1 + |w|)``, where a double root's
   ``det Delta`` is still well above rounding) and at most half the distance to the
   nearest other proposal.  Such a root is reported with multiplicity ``m`` meaning
-  "``m`` roots, with multiplicity, within ``r`` of ``w``".  A cluster that fails
-  (Newton leaves, the count differs) is polished member by member as below;
+  "``m`` roots, with multiplicity, within ``r`` of ``w``".  The disc is counted only for
+  the roots whose multiplicity the caller uses (``first``, ``right_of`` of
+  :func:`polished_set`); a cluster that fails (Newton leaves, the count differs) is
+  polished member by member as below;
 * **single proposals.**  Plain Newton; a proposal that does not converge or jumps farther
   than ``0.1 (1 + |z|)`` is dropped (its root's own proposal finds it); iterates within
   ``1e-7 (1 + |z|)`` of each other are one root whose multiplicity is their number,
@@ -178,28 +180,38 @@ def _clusters(props):
     return list(groups.values())
 
 
-def _certified(w, m, c, spread, props, exclude, s: DelaySystem):
-    """``(w, r)`` when the disc count of ``det Delta`` in ``|lam - w| < r`` is ``m``, with
-    ``r = max(10 spread, 1e-6 (1 + |w|))`` but at most half the distance from ``w`` to the
-    proposals not in ``exclude``; None otherwise (or when ``w`` left ``c`` by > 0.1 (1+|c|))."""
-    if not np.isfinite(w) or abs(w - c) > 0.1 * (1.0 + abs(c)):
-        return None
+def _disc_radius(w, spread, props, exclude):
+    """``max(10 spread, 1e-6 (1 + |w|))``, at most half the distance from ``w`` to the
+    proposals not in ``exclude``."""
     others = np.delete(props, exclude)
     gap = np.min(np.abs(others - w)) if others.size else math.inf
-    r = min(max(10.0 * spread, 1e-6 * (1.0 + abs(w))), 0.5 * gap)
+    return min(max(10.0 * spread, 1e-6 * (1.0 + abs(w))), 0.5 * gap)
+
+
+def _certified(w, m, c, spread, props, exclude, s: DelaySystem):
+    """``(w, r)`` when the disc count of ``det Delta`` in ``|lam - w| < r`` is ``m``
+    (``r`` from :func:`_disc_radius`); None otherwise (or when ``w`` left ``c`` by more than
+    ``0.1 (1 + |c|)``)."""
+    if not np.isfinite(w) or abs(w - c) > 0.1 * (1.0 + abs(c)):
+        return None
+    r = _disc_radius(w, spread, props, exclude)
     return (w, r) if r > 0 and disc_count(w, r, s) == m else None
 
 
-def _polish_cluster(idx, props, s: DelaySystem):
-    """``(root, radius)`` of a cluster of ``m = len(idx)`` proposals, certified to hold ``m``
-    zeros within ``radius`` (module docstring); None where it does not."""
+def _cluster_newton(idx, props, s: DelaySystem):
+    """Newton with multiplicity ``m = len(idx)`` from the cluster's mean: ``(root, radius)``
+    with the disc radius still to certify (:func:`_disc_radius`); None where Newton fails."""
     m = len(idx)
     members = props[idx]
     c = complex(members.mean())
     res = _newton(c, s, multiplicity=m)
-    if not res.converged and not res.step <= 1e-6 * (1.0 + abs(res.root)):  # stalled: ok
+    w = res.root
+    if not res.converged and not res.step <= 1e-6 * (1.0 + abs(w)):  # stalled: ok
         return None
-    return _certified(res.root, m, c, float(np.max(np.abs(members - c))), props, idx, s)
+    if not np.isfinite(w) or abs(w - c) > 0.1 * (1.0 + abs(c)):
+        return None
+    r = _disc_radius(w, float(np.max(np.abs(members - c))), props, idx)
+    return (w, r) if r > 0 else None
 
 
 def _single(i, props, s: DelaySystem):
@@ -229,40 +241,75 @@ def _single(i, props, s: DelaySystem):
     return z, 1, None
 
 
-def _add(got, found):
-    """Merge ``got = (root, mult, radius or None)`` into ``found``: a root inside a certified
-    disc is that disc's (its count includes it); unverified roots within ``1e-7 (1 + |z|)``
-    are one root, their multiplicities added."""
+def _add(got, found, pending=None):
+    """Merge ``got = (root, mult, radius or None)`` into ``found`` (entries ``[root, mult,
+    radius, pending]``): a root inside a disc is that disc's (its count includes it);
+    roots without a disc within ``1e-7 (1 + |z|)`` are one root, multiplicities added."""
     z, m, r = got
     for f in found:
         if abs(z - f[0]) <= max(f[2] or 0.0, r or 0.0, 1e-7 * (1.0 + abs(z))):
             if f[2] is None and r is None:
                 f[1] += m
-            elif f[2] is None:  # a certified root replaces the unverified one inside its disc
-                f[:] = [z, m, r]
+            elif f[2] is None:  # a disc's root replaces the one without a disc inside it
+                f[:] = [z, m, r, pending]
             return
-    found.append([z, m, r])
+    found.append([z, m, r, pending])
 
 
-def polished_set(eigs, s: DelaySystem, neutral, keep: int):
+def _add_singles(idx, props, s, found):
+    for i in idx:
+        one = _single(i, props, s)
+        if one is not None:
+            _add(one, found)
+
+
+def _matters(found, neutral, first, right_of):
+    """Indices of the entries whose multiplicity is used: the ``first`` non-neutral ones by
+    decreasing real part, and all right of ``right_of``."""
+    found.sort(key=lambda f: root_order(f[0]))
+    out, seen = [], 0
+    for j, f in enumerate(found):
+        is_neutral = any(abs(f[0] - ln) <= 1e-6 * (1.0 + abs(ln)) for ln, _ in neutral)
+        if first is None or seen < first or f[0].real > right_of:
+            out.append(j)
+        seen += 0 if is_neutral else 1
+    return out
+
+
+def polished_set(eigs, s: DelaySystem, neutral, keep: int, first: int | None = None,
+                 right_of: float = -math.inf):
     """Polish the ``keep`` rightmost proposals: ``[(root, multiplicity)]`` minus neutral roots,
-    by decreasing real part (module docstring)."""
+    by decreasing real part (module docstring).
+
+    A cluster's multiplicity is certified (its disc counted) only where it is used: for the
+    ``first`` rightmost non-neutral roots and those right of ``right_of`` (all when ``first``
+    is None); further left a cluster's root is a converged Newton root whose multiplicity
+    (the cluster's size) is not certified -- callers read only the roots they certified.
+    A cluster whose certificate fails is polished member by member instead.
+    """
     order = np.lexsort((-eigs.imag, -eigs.real))
     props = np.asarray(eigs[order][:keep], dtype=complex)
     found: list = []
     for idx in _clusters(props):
-        got = _polish_cluster(idx, props, s) if len(idx) > 1 else None
+        got = _cluster_newton(idx, props, s) if len(idx) > 1 else None
         if got is not None:
-            _add((got[0], len(idx), got[1]), found)
-            continue
-        for i in idx:
-            one = _single(i, props, s)
-            if one is not None:
-                _add(one, found)
-    for r in found:
-        if r[1] > 1 and r[2] is None:
-            r[0] = _newton(r[0], s, multiplicity=r[1]).root
-    return _remove_neutral([(z, m) for z, m, _ in found], neutral)
+            _add((got[0], len(idx), got[1]), found, pending=idx)
+        else:
+            _add_singles(idx, props, s, found)
+    while True:
+        todo = [j for j in _matters(found, neutral, first, right_of) if found[j][3] is not None]
+        if not todo:
+            break
+        z, m, r, idx = found[todo[0]]
+        if disc_count(z, r, s) == m:
+            found[todo[0]][3] = None
+        else:
+            del found[todo[0]]
+            _add_singles(idx, props, s, found)
+    for f in found:
+        if f[1] > 1 and f[2] is None:
+            f[0] = _newton(f[0], s, multiplicity=f[1]).root
+    return _remove_neutral([(z, m) for z, m, _, _ in found], neutral)
 
 
 def _remove_neutral(found, neutral):
