@@ -171,3 +171,23 @@ def test_complex_system_keeps_its_imaginary_part():
                           params={"a": av, "c": e, "tau1": 1.0})
     ref = 1j * e + complex(lambertw(-av * np.exp(-1j * e), 0))
     assert res.roots[0].imag != 0.0 and abs(res.roots[0].imag - ref.imag) < 1e-14
+
+
+def test_swarm_mean_field_all_roots_double():
+    """det Delta = g(lam)^2, g = lam^2 - lam + 1 - e^{-2 lam}: the 16 rightmost roots are g's
+    (mpmath findroot at 30 digits), each certified double (two clusters meeting at one root
+    once made it 4)."""
+    import mpmath
+
+    g = LAM**2 - LAM + 1 - sp.exp(-LAM * t1)
+    cf = CharacteristicFunction(sp.expand(g**2), ("tau1",),
+                                neutral_roots=(NeutralRoot(sp.Integer(0), 2, "translation"),))
+    A0 = np.array([[0, 0, 1.0, 0], [0, 0, 0, 1], [-1, 0, 1, 0], [0, -1, 0, 1]])
+    A1 = np.zeros((4, 4))
+    A1[2, 0] = A1[3, 1] = 1.0
+    res = rightmost_roots(A0, [2.0], [A1], 16, cf=cf, params={"tau1": 2.0})
+    assert res.multiplicities == [2] * 16
+    with mpmath.workdps(30):
+        for z in res.roots:
+            w = mpmath.findroot(lambda v: v * v - v + 1 - mpmath.exp(-2 * v), mpmath.mpc(z))
+            assert abs(complex(w) - z) < 1e-11 * (1 + abs(z))
