@@ -405,11 +405,6 @@ def test_nicholson_stability_where_the_delayed_coefficient_nearly_vanishes():
         assert rc == 1 or "--n-roots" in err, err
 
 
-@pytest.mark.xfail(strict=True, reason="bug: at the transcritical point p = d (x = 0 meets "
-                   "x0 ln(p/d)) model equilibria reports on the positive branch a 'fold' at "
-                   "p = 0.17499983, x = -4.8e-7 (off the branch, whose x there is -9.7e-7) with "
-                   "residual 1e-13 and status 'located': a singular defining system, accurate to "
-                   "sqrt(eps) only, reported as if exact; the x = 0 branch gets p = 0.175 exactly")
 def test_nicholson_transcritical_point_on_both_branches():
     d = _cli(["model", "equilibria", NICHOLSON, "--free", "p", "--range", "p", "0.05", "1",
               "--set", "tau=5", "--quiet"])

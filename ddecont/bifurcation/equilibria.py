@@ -13,7 +13,10 @@ parameters include the state names (the linearisation about a generic state).
   (through folds), the certified unstable count at every point
   (:func:`~ddecont.roots.count_unstable`), and the special points where it
   changes: ``fold`` (a real root through 0: ``det dF/dx`` changes sign,
-  located by the continuation's event machinery) and ``hopf`` (a pair
+  located by the continuation's event machinery; its ``bifurcation`` key tells a
+  genuine fold from a branch point -- ``transcritical``, ``pitchfork`` -- located
+  on a regular extended system, see :mod:`~ddecont.bifurcation.zero_eigenvalue`)
+  and ``hopf`` (a pair
   crosses: the square system ``f(i omega; x, P) = 0``, ``F(x; P) = 0`` in
   ``(omega, x, P)`` solved by Newton).
 
@@ -34,10 +37,11 @@ from ..continuation.branch import Branch, SpecialKind, SpecialPoint, Status
 from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
-from .blocks import EquationBlock, fold_block, hopf_block
+from .blocks import EquationBlock, hopf_block
 from .equilibrium_result import EquilibriumBranch, EquilibriumResult
 from .frequency_guess import hopf_frequency_guesses
 from .systems import DefiningSystem
+from .zero_eigenvalue import fold_point
 
 __all__ = ["find_equilibria", "continue_equilibria", "EquilibriumBranch",
            "EquilibriumResult", "SingularModel", "hopf_frequency_guesses"]
@@ -285,7 +289,7 @@ def _analyse(cf, prob, b, progress):
     for i in range(len(pts) - 1):
         u0, u1 = b.unstable[i], b.unstable[i + 1]
         if i + 1 in folds:  # the count change next to a fold is the fold's
-            special.append(_fold_point(cf, prob, b, folds[i + 1]))
+            special.append(fold_point(cf, prob, b, folds[i + 1]))
             continue
         if i in folds:
             continue
@@ -295,65 +299,6 @@ def _analyse(cf, prob, b, progress):
         hp.data["branch"] = b.name
         special.append(hp)
     b.special_points = special
-
-
-def _fold_point(cf, prob, b, ev):
-    """A fold from the ``det dF/dx`` event, refined by Newton on ``F = 0, f(0) = 0``.
-
-    Counts equal on both sides (a turning point in ``P`` where no root
-    crosses, e.g. a branch turning vertical next to a singularity) make it a
-    ``turning-point``.
-    """
-    i = ev.index
-    before = b.unstable[i - 1] if i > 0 else None
-    after = b.unstable[i + 1] if i + 1 < len(b.unstable) else None
-    square = DefiningSystem(prob.names, [prob.block, fold_block(cf)], prob.fixed, "fold")
-    status = Status.LOCATED
-    pts = b.branch.points
-    near = pts[max(i - 1, 0):i + 2]  # the fold lies between its neighbours on the branch
-    lo_b, hi_b = near.min(axis=0), near.max(axis=0)
-    pad = 1e-9 * (1 + np.abs(near).max(axis=0))
-    try:
-        y = square.solve(ev.point)
-        if np.any(y < lo_b - pad) or np.any(y > hi_b + pad):
-            raise ContinuationError("Newton left the step")
-    except (ContinuationError, ValueError, SingularModel, ArithmeticError):
-        y = _fold_in_p(square, ev.point, lo_b[-1], hi_b[-1])
-        if y is None:
-            y = ev.point
-            status = Status.LOCATED if ev.data.get("located", True) else Status.NOT_CONVERGED
-    res = float(np.max(np.abs(square.residual(y))))
-    turning = ev.tangent is not None and abs(ev.tangent[-1]) < 1e-3
-    kind = SpecialKind.FOLD
-    if before is not None and before == after:
-        kind = SpecialKind.TURNING_POINT
-    return SpecialPoint(kind, i, y, ev.value, ev.tangent, ev.arclength,
-                        {"branch": b.name, "turning_point": bool(turning)},
-                        params={prob.free: y[-1]}, state=dict(zip(prob.state, y[:-1])),
-                        unstable_before=before, unstable_after=after, residual=res,
-                        status=status)
-
-
-def _fold_in_p(square, y0, lo, hi):
-    """Fallback where Newton on ``F = 0, f(0) = 0`` meets a singular Jacobian (a branch
-    point, e.g. a line of equilibria crossing): solve ``f(0) = 0`` for ``P`` alone at the
-    event's state; kept only if the whole residual is then below 1e-10."""
-    from scipy.optimize import brentq
-
-    def g(P):
-        y = np.array(y0, dtype=float)
-        y[-1] = P
-        return float(square.residual(y)[-1])
-
-    try:
-        if not np.sign(g(lo)) != np.sign(g(hi)):
-            return None
-        P = brentq(g, lo, hi, xtol=1e-14 * (1 + abs(lo) + abs(hi)))
-    except (ValueError, ArithmeticError, SingularModel):
-        return None
-    y = np.array(y0, dtype=float)
-    y[-1] = P
-    return y if np.max(np.abs(square.residual(y))) < 1e-10 else None
 
 
 def _omega_guess(cf, values, count):

@@ -22,7 +22,10 @@ class EquilibriumBranch:
         Certified unstable count at every point (``None`` where it could not
         be certified).
     special_points : list of SpecialPoint
-        ``fold`` and ``hopf`` points, in order along the branch.
+        ``fold`` and ``hopf`` points, in order along the branch (a ``fold``'s
+        ``data["bifurcation"]`` is ``"fold"``, ``"transcritical"``, ``"pitchfork"`` or
+        ``"branch-point"``, with ``branch_point`` and ``accuracy``; see
+        :mod:`ddecont.bifurcation.zero_eigenvalue`).
     status : Status
     message : str
     """
