@@ -175,3 +175,48 @@ def test_engine_crossing_of_a_vertical_line_is_not_a_pitchfork():
     assert fit.converged and np.max(np.abs(fit.point - [0, 1])) < 1e-14
     kind, other = crossing_branches(F, J, fit, [0.0, 1.0])
     assert kind == "branch-point" and np.allclose(np.abs(other), [1, 0], atol=1e-10)
+
+
+def test_ivlev_predator_invasion_point_and_the_coexistence_tangent():
+    """Ivlev predator-prey over d: the predator-free state (K, 0) meets the coexistence
+    branch where k a F(K) = d, F(x) = 1 - exp(-g x).  Dividing y' by y, the coexistence
+    branch solves r x (1 - x/K) = a y F(x), k a F(x) = d + m y; its tangent at (K, 0, d*)
+    is (1, -r / (a F), k a F' + m r / (a F)) (implicit differentiation)."""
+    r, K, a, g, k, m = 1.0, 3.0, 1.0, 1.0, 0.8, 0.3
+    F, dF = 1 - np.exp(-g * K), g * np.exp(-g * K)
+    d_star = k * a * F
+    res = equilibria(DDEModel.from_toml("examples/models/ivlev_predator_prey.toml"), "d",
+                     (0.65, 0.85))
+    pts = _zero_points(res)
+    assert len(pts) == 2
+    want = _unit([1.0, -r / (a * F), k * a * dF + m * r / (a * F)])
+    got = []
+    for s in pts:
+        assert s["d"] == pytest.approx(d_star, abs=1e-13)
+        assert s["x"] == pytest.approx(K, abs=1e-12) and abs(s["y"]) < 1e-12
+        assert s["bifurcation"] == "transcritical" and s["status"] == "located"
+        got.append(_unit([s["other_tangent"][v] for v in ("x", "y", "d")]))
+    # one record sees the coexistence branch cross, the other the constant (K, 0)
+    assert min(np.max(np.abs(t - want)) for t in got) < 1e-8
+    assert min(np.max(np.abs(t - [0, 0, 1])) for t in got) < 1e-8
+
+
+def test_a_branch_point_the_regular_system_misses_is_not_reported_as_located(monkeypatch):
+    """Where Moore's system does not settle, the record keeps the fold system's point
+    with status not_converged, accuracy null and a message (never 'located')."""
+    import ddecont.bifurcation.zero_eigenvalue as ze
+    from ddecont.bifurcation.branch_point import BranchPointFit
+
+    def fails(residual, jacobian, y0, **kw):
+        return BranchPointFit(y0, [1.0], 0.0, 1.0, np.inf, False, 30, np.eye(len(y0)),
+                              "Newton on the extended system did not settle")
+
+    monkeypatch.setattr(ze, "locate_branch_point", fails)
+    res = equilibria(DDEModel.from_string(TRANS), "p", (-1.0, 1.0))
+    pts = _zero_points(res)
+    assert len(pts) == 2
+    for s in pts:
+        assert s["status"] == "not_converged" and s["accuracy"] is None
+        assert s["bifurcation"] == "branch-point" and "sqrt(eps)" in s["message"]
+        assert abs(s["p"]) < 0.1   # inside the branch step around p = 0 (h_max = 0.03 scaled)
+    json.dumps(res.to_dict(), allow_nan=False)

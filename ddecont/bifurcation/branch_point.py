@@ -112,15 +112,38 @@ class BranchPointFit:
 
 
 def _hessian(jacobian, y, psi):
-    """``d(J(y)^T psi)/dy`` by central differences of ``J``."""
+    """``d(J(y)^T psi)/dy`` by central differences of ``J``, one-sided where ``J`` is not
+    finite on one side (``y`` on the edge of the model's domain, e.g. ``x^n`` at
+    ``x = 0`` with a real ``n``)."""
     m = len(y)
     H = np.empty((m, m))
+    J0 = None
     for k in range(m):
         h = 1e-5 * (1.0 + abs(y[k]))
         e = np.zeros(m)
         e[k] = h
-        H[:, k] = (jacobian(y + e) - jacobian(y - e)).T @ psi / (2 * h)
+        with np.errstate(all="ignore"):
+            Jp, Jm = _try(jacobian, y + e), _try(jacobian, y - e)
+            if Jp is not None and Jm is not None:
+                H[:, k] = (Jp - Jm).T @ psi / (2 * h)
+                continue
+            J0 = jacobian(y) if J0 is None else J0
+            if Jp is not None:
+                H[:, k] = (Jp - J0).T @ psi / h
+            elif Jm is not None:
+                H[:, k] = (J0 - Jm).T @ psi / h
+            else:
+                H[:, k] = np.nan
     return H
+
+
+def _try(jacobian, y):
+    """``J(y)``, or None where it is not finite (or the model raises)."""
+    try:
+        J = np.asarray(jacobian(y), dtype=float)
+    except (ArithmeticError, ValueError):
+        return None
+    return J if np.all(np.isfinite(J)) else None
 
 
 def _moore(residual, jacobian, z, n):

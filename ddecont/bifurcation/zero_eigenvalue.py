@@ -15,8 +15,12 @@ Found as zeros of ``det dF/dx`` by the continuation's event machinery
   crossing branch's unit tangent under ``other_tangent``.
 
 Every record has ``branch_point`` (bool), ``bifurcation`` and ``accuracy``, the
-estimated max error of its coordinates (``null`` when unknown).  A point the
-regular system did not settle on keeps status ``not_converged``.
+estimated max error of its coordinates (``|D^-1| (|G| + eps |D| (1 + |y|))`` of the
+system it was solved on, at most the width of the branch step it lies in;
+``null`` when unknown).  ``residual`` is ``max |G|`` of that system (Moore's for a
+branch point, whose unfolding unknown is reported as ``mu``, ``~0``).  A branch
+point that the regular system did not settle on keeps the fold system's point
+with status ``not_converged``, ``accuracy`` null and a ``message``.
 """
 
 from __future__ import annotations
@@ -76,6 +80,8 @@ def fold_point(cf, prob, b, ev):
     if kind == "branch-point":
         y, status, data = _branch_point(prob, ev, lo_b - pad, hi_b + pad)
         res = data.pop("residual")
+        if y is None:   # the regular system failed: the fold system's answer, not trusted
+            y, _, res, _ = _fold(cf, prob, ev, lo_b - pad, hi_b + pad)
     else:
         y, status, res, data = _fold(cf, prob, ev, lo_b - pad, hi_b + pad)
     turning = ev.tangent is not None and abs(ev.tangent[-1]) < 1e-3
@@ -107,6 +113,8 @@ def _fold(cf, prob, ev, lo, hi):
         acc = error_estimate(square.jacobian(y), res, y)
     except (ArithmeticError, ValueError):
         acc = float("nan")
+    # the point lies between its neighbours on the branch, and so does the fold
+    acc = min(acc, float(np.max(hi - lo))) if np.isfinite(acc) else float(np.max(hi - lo))
     return y, status, res, {"bifurcation": "fold", "branch_point": False,
                             "accuracy": acc if np.isfinite(acc) else None}
 
@@ -146,12 +154,11 @@ def _branch_point(prob, ev, lo, hi):
         fit, ok = None, False
         msg = f"the extended system failed: {exc}"
     if not ok:
-        data.update(bifurcation="branch-point", accuracy=None,
+        data.update(bifurcation="branch-point", accuracy=None, residual=None,
                     message=(fit.message if fit is not None else msg)
-                    + "; the point is the zero of det dF/dx along the branch, whose "
-                      "accuracy near a branch point is about sqrt(eps)")
-        data["residual"] = float(np.max(np.abs(prob.residual(ev.point))))
-        return np.asarray(ev.point, dtype=float), Status.NOT_CONVERGED, data
+                    + "; the point is the fold system's (F = 0, f(0) = 0), which is "
+                      "singular at a branch point: its accuracy is about sqrt(eps) only")
+        return None, Status.NOT_CONVERGED, data
     t = ev.tangent if ev.tangent is not None else np.eye(len(fit.point))[-1]
     try:
         crossing, other = crossing_branches(prob.residual, prob.jacobian, fit, t)
