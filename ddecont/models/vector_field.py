@@ -75,6 +75,14 @@ class VectorField:
         x = np.asarray(x, dtype=float)
         return _broadcast(self._f(*self._args(x, ys, p)), x.shape[1:])
 
+    def point_function(self, p):
+        """``F`` at one point for the fixed parameter vector ``p``: a function of the flat
+        floats ``x_1..x_n, y_11..y_1n, ..., y_m1..y_mn`` (the delays in model order) returning
+        a length-``n`` float array; the same lambdified expressions as :meth:`f` without its
+        broadcasting, for step-by-step integrators."""
+        f, pv = self._f, [float(v) for v in np.asarray(p, dtype=float)]
+        return lambda *z: np.array(f(*z, *pv), dtype=float)
+
     def jacobians(self, x, ys, p) -> list:
         """``[dF/dx, dF/dy_1, ..., dF/dy_m]``, each of shape ``(M, n, n)``."""
         x = np.asarray(x, dtype=float)

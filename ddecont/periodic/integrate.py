@@ -5,15 +5,16 @@ with step ``dt <= min tau_k`` (so every delayed argument of a stage lies in the
 computed past), delayed values from the cubic Hermite interpolant of the stored
 solution and its derivative (``F`` at the grid points): global error
 ``O(dt^4)`` for smooth solutions (after the initial breaking points).  numpy only;
-meant for reference solutions and for starting periodic-orbit continuation, not
-for speed.
+meant for reference solutions, ``ddecont simulate --model`` and starting periodic-orbit
+continuation.  With constant delays and a fixed step the interpolation rows and weights
+of every delayed stage value are the same at every step and are computed once.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["Trajectory", "integrate", "period_from_crossings"]
+__all__ = ["Trajectory", "hermite_stencil", "integrate", "period_from_crossings"]
 
 
 class Trajectory:
@@ -50,6 +51,31 @@ class Trajectory:
                 + h11 * h * d1)
 
 
+def hermite_stencil(offsets) -> tuple:
+    """Rows and weights of the cubic Hermite interpolant at ``t_i + o h`` for fixed offsets.
+
+    For an offset ``o`` (in steps, ``o = c - tau_k / h``) write ``o = q + u`` with ``q``
+    integer and ``0 <= u < 1``; the value at ``t_i + o h`` is
+
+    .. math:: h_{00}(u) x_{i+q} + h_{10}(u) h x'_{i+q} + h_{01}(u) x_{i+q+1}
+              + h_{11}(u) h x'_{i+q+1}
+
+    whatever ``i``: the interpolation weights are constant along a fixed-step run.  Returns
+    ``(q, w)``: ``q`` the integer shifts (``len(offsets)``) and ``w`` (``(len(offsets), 2, 3)``)
+    the weights of ``(x, h x'_left-end, h x'_right-end)`` at the rows ``i + q`` (left end of
+    the interval) and ``i + q + 1`` (right end); unused entries are 0.  An offset within rounding of an integer is taken as that
+    integer (``u = 0``: the grid value itself)."""
+    o = np.asarray(offsets, dtype=float)
+    r = np.round(o)
+    o = np.where(np.abs(o - r) <= 64 * np.finfo(float).eps * np.maximum(1.0, np.abs(o)), r, o)
+    q = np.floor(o)
+    u = o - q
+    w = np.zeros((o.size, 2, 3))
+    w[:, 0, 0], w[:, 0, 1] = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
+    w[:, 1, 0], w[:, 1, 2] = -2 * u**3 + 3 * u**2, u**3 - u**2
+    return q.astype(int), w
+
+
 def integrate(vf, p, history, t_end: float, dt: float) -> Trajectory:
     """Integrate ``vf`` (a :class:`VectorField`) at the parameter vector ``p``
     from ``t = 0`` to ``t_end`` with step ``dt``.
@@ -57,39 +83,64 @@ def integrate(vf, p, history, t_end: float, dt: float) -> Trajectory:
     ``history``: a constant state (length ``n``) or a callable ``phi(t)`` returning
     ``(len(t), n)`` for ``t <= 0``.  The returned trajectory starts at
     ``-max tau`` (the history, sampled on the same grid).
+
+    The delayed values of the stages (``t_i + c dt - tau_k``, ``c = 0, 1/2, 1``) lie at fixed
+    offsets from the grid: their Hermite rows and weights (:func:`hermite_stencil`) are
+    computed once, and each step gathers the ``3 m`` delayed states in one product.
     """
     tau = vf.delays(p)
     if not 0 < dt <= np.min(tau) + 1e-15:
         raise ValueError(f"dt must be in (0, min delay = {np.min(tau):g}], got {dt}")
-    n = vf.n
+    n, m = vf.n, len(tau)
     kh = int(np.ceil(np.max(tau) / dt))
     steps = int(np.ceil(t_end / dt))
     t = dt * np.arange(-kh, steps + 1)
-    x = np.zeros((len(t), n))
-    dx = np.zeros_like(x)
+    # z[j] = (x_j, x'_j as a left end, x'_j as a right end): they differ at j = kh only,
+    # where the derivative jumps from the history's to F(0) (:class:`Trajectory`)
+    z = np.zeros((len(t), 3, n))
     if callable(history):
         th = t[:kh + 1]
-        x[:kh + 1] = history(th)
+        z[:kh + 1, 0] = history(th)
         eps = 1e-6 * max(dt, 1e-3)
-        dx[:kh + 1] = (history(th + eps) - history(th - eps)) / (2 * eps)
+        z[:kh + 1, 1] = (history(th + eps) - history(th - eps)) / (2 * eps)
+        z[:kh + 1, 2] = z[:kh + 1, 1]
     else:
-        x[:kh + 1] = np.asarray(history, dtype=float)[None, :]
-    traj = Trajectory(t, x, dx, left=(kh, dx[kh].copy()))
+        z[:kh + 1, 0] = np.asarray(history, dtype=float)[None, :]
+    q, w = hermite_stencil(np.concatenate([c - tau / dt for c in (0.0, 0.5, 1.0)]))
+    w[:, :, 1:] *= dt
+    rows = np.stack([q, q + 1], axis=1)
+    w = w.reshape(3 * m, 1, 6)
+    f = vf.point_function(p)
 
-    def rhs(s, xs):
-        lag = [traj(s - tk).T for tk in tau]
-        return vf.f(xs[:, None], lag, p)[:, 0]
+    def F(xs, ys):
+        try:
+            return f(*xs.tolist(), *ys)
+        except ArithmeticError:      # Python floats raise where numpy gives inf or nan
+            return f(*xs, *np.asarray(ys))
 
+    def lags(i, lo=0, hi=3 * m):
+        g = z[i + rows[lo:hi]].reshape(hi - lo, 6, n)
+        return (w[lo:hi] @ g).reshape((hi - lo) * n).tolist()
+
+    # with tau_k <= 2 dt a stage c > 0 reads x'(t_i) = k1: gather those after k1
+    late = int(np.max(q[m:])) + 1 >= 0
+    h2, h6, b = dt / 2, dt / 6, m * n
     for i in range(kh, kh + steps):
-        s, xi = t[i], x[i]
-        k1 = rhs(s, xi)
-        dx[i] = k1
-        k2 = rhs(s + dt / 2, xi + dt / 2 * k1)
-        k3 = rhs(s + dt / 2, xi + dt / 2 * k2)
-        k4 = rhs(s + dt, xi + dt * k3)
-        x[i + 1] = xi + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    dx[-1] = rhs(t[-1], x[-1])
-    return traj
+        xi = z[i, 0]
+        y = lags(i, 0, m) if late else lags(i)
+        k1 = F(xi, y[:b])
+        z[i, 1] = k1
+        if i > kh:
+            z[i, 2] = k1
+        if late:
+            y = y + lags(i, m)
+        k2 = F(xi + h2 * k1, y[b:2 * b])
+        k3 = F(xi + h2 * k2, y[b:2 * b])
+        k4 = F(xi + dt * k3, y[2 * b:])
+        z[i + 1, 0] = xi + h6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    z[-1, 1] = F(z[-1, 0], lags(len(t) - 1, 0, m))
+    x, dx = np.ascontiguousarray(z[:, 0]), np.ascontiguousarray(z[:, 1])
+    return Trajectory(t, x, dx, left=(kh, z[kh, 2].copy()))
 
 
 def period_from_crossings(traj: Trajectory, variable: int = 0, t_from: float | None = None):
