@@ -623,10 +623,6 @@ def test_neuron_s_shaped_branch_folds_and_subcritical_hopf():
         assert l1 > 0 and s["l1"] == pytest.approx(l1, rel=1e-6) and s["criticality"] == "subcritical"
 
 
-@pytest.mark.xfail(strict=True, reason="bug: simulate --model fits the growth rate on a window that "
-                   "runs into the weakly nonlinear phase (deviation up to ~2e-2, SATURATION = 1e-2 "
-                   "in simulate/model_run.py): 0.155614 against the root 0.155424 (RK4 fit here on "
-                   "[15, 40], amplitude < 5e-4: 0.1554229)")
 def test_neuron_simulate_growth_rate():
     d = _cli(["simulate", "--model", NEURON, "--t-end", "100"])
     z = neuron_hand(**NEURON_DEFAULTS).collocation_roots()[0]
