@@ -1,14 +1,18 @@
 """Benchmark of ``ddecont simulate --model``: RK4 steps per second of the generic model-file
-integrator (:func:`ddecont.simulate.simulate_model`, numpy), next to the swarm's numba kernel on
-the same equation (identical agents follow ``examples/models/swarm_meanfield.toml``), and the
+integrator (:func:`ddecont.periodic.integrate.integrate`, numpy), next to the swarm's numba kernel
+on the same equation (identical agents follow ``examples/models/swarm_meanfield.toml``), and the
 error of the measured growth rate against the rightmost root.
 
 Run:  python benchmarks/bench_model_simulation.py [--repeats 3] [--quick]
 
-Prints, for each model, the step, steps/s (best of ``--repeats``), the measured growth rate,
-the rightmost root's real part (``ddecont stability --model``) and their difference; then the
-swarm kernel's steps/s (N = 2 identical agents, mean field) on the swarm's mean-field model and
-the largest difference of the two solutions at t = 30.
+Prints, for each model, the step, the integrator's steps/s alone (best of ``--repeats``; the
+call is the same in every version since the integrator was written, so the figure compares
+versions: run this file with ``PYTHONPATH`` at another checkout), the whole ``simulate_model``
+call's wall time (it repeats the run up to the end of the fit window at ``dt / 2`` for the error
+estimate), the measured growth rate, the rightmost root's real part (``ddecont stability
+--model``), their difference and the reported ``growth_rate_error``; then the swarm kernel's
+steps/s (N = 2 identical agents, mean field) on the swarm's mean-field model and the largest
+difference of the two solutions at t = 30.
 """
 
 from __future__ import annotations
@@ -20,26 +24,45 @@ import numpy as np
 
 from ddecont.models.analysis import stability
 from ddecont.models.file import DDEModel
+from ddecont.models.vector_field import vector_field
+from ddecont.periodic.integrate import integrate
 from ddecont.simulate import InitialCondition, simulate, simulate_model
 
 CASES = [("hutchinson", {"r": 1.2}, 60.0), ("hayes", {}, 40.0), ("two_delays", {}, 100.0),
-         ("two_neuron", {}, 60.0), ("mackey_glass", {"tau": 0.4}, 20.0)]
+         ("two_neuron", {}, 60.0), ("mackey_glass", {"tau": 0.4}, 20.0),
+         ("inertial_neuron", {}, 100.0), ("nicholson", {}, 2000.0),
+         ("ivlev_predator_prey", {}, 100.0)]
+
+
+def integrator_rate(model, params, t_end, dt, repeats) -> float:
+    """Best steps/s of :func:`integrate` alone from the equilibrium plus 1e-6."""
+    vf = vector_field(model)
+    p = vf.parameter_vector(dict(params))
+    x0 = vf.equilibrium(p) + 1e-6
+    best = 0.0
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        integrate(vf, p, x0, t_end, dt)
+        best = max(best, np.ceil(t_end / dt) / (time.perf_counter() - t0))
+    return best
 
 
 def bench_models(repeats, quick):
-    print("simulate_model (numpy RK4, Hermite history), best of %d" % repeats)
-    print(f"{'model':>14} {'n':>2} {'dt':>8} {'steps/s':>9} {'growth':>12} {'Re lam':>12} "
-          f"{'difference':>11}")
+    print("integrate (numpy RK4, Hermite history): steps/s best of %d; simulate_model wall "
+          "time" % repeats)
+    print(f"{'model':>20} {'n':>2} {'m':>2} {'dt':>8} {'steps':>6} {'steps/s':>9} {'run s':>6} "
+          f"{'growth':>12} {'Re lam':>12} {'difference':>11} {'error est':>9}")
     for name, params, t_end in CASES[:2] if quick else CASES:
         m = DDEModel.from_toml(f"examples/models/{name}.toml")
-        best, r = 0.0, None
-        for _ in range(repeats):
-            t0 = time.perf_counter()
-            r = simulate_model(m, params, t_end=t_end, seed=1)
-            best = max(best, r.run["steps"] / (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        r = simulate_model(m, params, t_end=t_end, seed=1)
+        wall = time.perf_counter() - t0
+        rate = integrator_rate(m, params, t_end, r.run["dt"], repeats)
         lam = stability(m, 1, params=params).rightmost[0]
-        print(f"{name:>14} {len(r.variables):>2} {r.run['dt']:>8.4g} {best:>9.3g} "
-              f"{r.growth_rate:>12.8f} {lam.real:>12.8f} {r.growth_rate - lam.real:>11.2e}")
+        est = getattr(r, "growth_rate_error", float("nan"))
+        print(f"{name:>20} {len(r.variables):>2} {len(m.delays):>2} {r.run['dt']:>8.4g} "
+              f"{r.run['steps']:>6} {rate:>9.3g} {wall:>6.2f} {r.growth_rate:>12.8f} "
+              f"{lam.real:>12.8f} {r.growth_rate - lam.real:>11.2e} {est:>9.1e}")
 
 
 def bench_swarm_kernel(repeats):
