@@ -56,8 +56,9 @@ BAD = {
     "nf-set-K-0": (NF + ["--set", "K=0"], "not defined at the equilibrium"),
     "nf-free-unknown": (["model", "normal-form", HUTCH, "--free", "q", "--omega", "1.5"],
                         "not a parameter"),
-    "nf-newton-leaves-domain": (["model", "normal-form", "examples/models/two_neuron.toml",
-                                 "--free", "tau", "--omega", "1.1"], "Newton step left"),
+    # a free parameter the linearisation does not depend on: no Hopf point to find
+    "nf-no-hopf-point": (["model", "normal-form", HUTCH, "--free", "K", "--omega", "1"],
+                         "no Hopf point found near omega = 1, K = 1"),
     # model stability and stability --model: --n-roots and --set
     "mst-n-roots-0": (MST + ["--n-roots", "0"], "n-roots"),
     "mst-n-roots-negative": (MST + ["--n-roots", "-3"], "n-roots"),

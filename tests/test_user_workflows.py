@@ -419,11 +419,6 @@ def test_nicholson_transcritical_point_on_both_branches():
         assert s["p"] == pytest.approx(ND, rel=1e-10) and abs(s["x"]) < 1e-10
 
 
-@pytest.mark.xfail(strict=True, reason="bug: model normal-form from a rough start (tau=15, "
-                   "--omega 0.45, true Hopf at tau=17.79 or 4.18 with omega=0.4619) stops with "
-                   "'delay tau must be positive, got -11.99': refine_hopf's undamped mp_newton "
-                   "(models/normal_form.py) steps out of the domain and the ModelError of the "
-                   "iterate escapes; a message the user cannot act on")
 def test_nicholson_normal_form_rough_guess():
     rc, out, err = _run(["model", "normal-form", NICHOLSON, "--free", "tau", "--omega", "0.45",
                          "--set", "p=8"])

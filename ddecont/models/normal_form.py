@@ -185,13 +185,27 @@ def _det(model, pv, eq, omega, mp):
 
 def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibrium=None):
     """``(params, omega)`` with ``det Delta(i omega) = 0`` solved for ``(omega, parameter)``
-    by Newton in mpmath at ``dps`` digits; ``params[parameter]`` is an ``mpf``.
+    at ``dps`` digits; ``params[parameter]`` is an ``mpf``.
+
+    From the start ``(omega, params[parameter])`` the Hopf point is first found in float
+    by :func:`ddecont.models.hopf_start.follow_to_hopf`: the characteristic root that
+    Newton's method reaches from ``i omega`` at the start is followed in ``parameter``
+    (damped steps, halved where they leave the model's domain: positive delays, an
+    equilibrium where the right-hand side is defined) to where it crosses the imaginary
+    axis.  That is the Hopf point a rough start lands on: where *that* root crosses,
+    usually the nearest crossing of it in ``parameter``, not necessarily the nearest Hopf
+    point of all.  Newton in mpmath then polishes ``(omega, parameter)`` to ``dps``
+    digits.
 
     Raises
     ------
     NormalFormError
-        If Newton does not converge.
+        No Hopf point found from the start, or the polish does not converge; the message
+        names the start and the last iterate.
+    ModelError
+        Bad parameters or equilibrium at the start itself.
     """
+    from .hopf_start import follow_to_hopf
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
@@ -200,7 +214,10 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
     dps = check_dps(dps)
     with mpmath.workdps(dps + 10):
         base = _params(model, params, True)
-        eq0 = _equilibrium(model, _params(model, params, False), base, equilibrium, True)
+        pf = _params(model, params, False)
+        eq0 = _equilibrium(model, pf, base, equilibrium, True)
+        p_start, w_start = follow_to_hopf(model, pf, abs(float(omega)), parameter,
+                                          equilibrium)[:2]
 
         def F(x):
             pv = dict(base)
@@ -210,13 +227,15 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
             d = _det(model, pv, eq, x[0], True)
             return [mpmath.re(d), mpmath.im(d)]
 
-        failed = f"Hopf point refinement in (omega, {parameter}) failed"
+        failed = (f"Hopf point polish in (omega, {parameter}) from the float Hopf point "
+                  f"omega = {w_start:.15g}, {parameter} = {p_start:.15g} failed")
         try:
             res = mp_newton(F, mp_fd_jacobian(F, -(dps + 10) // 3),
-                            [mpmath.mpmathify(omega), base[parameter]], dps)
+                            [mpmath.mpf(w_start), mpmath.mpf(p_start)], dps,
+                            xtol=mpmath.mpf(10) ** -dps)
         except ModelError as exc:     # a Newton step left the model's domain
             raise NormalFormError(f"{failed}: a Newton step left the parameters where the "
-                                  f"model is defined ({exc}); give a closer guess") from None
+                                  f"model is defined ({exc})") from None
         if not res.converged:
             raise NormalFormError(f"{failed}: {res.message}")
         out = dict(base)
