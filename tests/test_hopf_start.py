@@ -1,5 +1,5 @@
 """Hopf points from rough starts (:func:`ddecont.models.normal_form.refine_hopf`, float stage
-:mod:`ddecont.models.hopf_start`), checked against closed forms.
+:mod:`ddecont.bifurcation.hopf_start`), checked against closed forms.
 
 * Hutchinson ``x' = r x (1 - x(t - tau)/K)`` is Wright's ``y' = -r tau y(t - 1)(1 + y)`` in
   ``y = x/K - 1`` and time ``t/tau``: linearisation ``lam + r exp(-lam tau) = 0``, Hopf
@@ -18,12 +18,13 @@ import json
 import math
 
 import mpmath
+import numpy as np
 import pytest
 
 from ddecont.bifurcation.normal_form import NormalFormError
 from ddecont.cli import main
 from ddecont.models.file import DDEModel
-from ddecont.models.hopf_start import follow_to_hopf
+from ddecont.bifurcation.hopf_start import follow_to_hopf
 from ddecont.models.normal_form import first_lyapunov, refine_hopf
 
 HUTCH = DDEModel.from_toml("examples/models/hutchinson.toml")
@@ -87,7 +88,9 @@ def test_nicholson_rough_starts(tau0, w0, k):
     d, p = 0.175, 8.0
     c = d * (1 - math.log(p / d))
     om = math.sqrt(c * c - d * d)
-    tau, w, info = follow_to_hopf(NICHOLSON, {**NICHOLSON.defaults, "tau": tau0}, w0, "tau")
+    def matrices(tau):     # y' = -d y + c y(t - tau) about x* = ln(p/d) (x0 = 1)
+        return [np.array([[-d]]), np.array([[c]])], [tau]
+    tau, w, info = follow_to_hopf(matrices, tau0, w0, "tau")
     assert tau == pytest.approx((math.acos(d / c) + 2 * math.pi * k) / om, rel=1e-9)
     assert w == pytest.approx(om, rel=1e-9)
     assert info["steps"] < 20
@@ -102,7 +105,7 @@ def test_no_hopf_point_for_any_delay_says_so():
         refine_hopf(m, {}, 0.5, "tau")
     msg = str(err.value)
     assert msg.startswith("no Hopf point found near omega = 0.5, tau = 1: ")
-    assert "last iterate tau = " in msg and "--omega" in msg and "got -" not in msg
+    assert "last iterate tau = " in msg and "another omega guess" in msg and "got -" not in msg
 
 
 def test_steady_state_crossing_is_not_a_hopf_point():
@@ -131,4 +134,4 @@ def test_cli_rough_start_and_impossible_start(capsys):
     cap = capsys.readouterr()
     err = cap.err.strip()
     assert cap.out == "" and len(err.splitlines()) == 1 and "Traceback" not in err
-    assert "no Hopf point found near omega = 1, K = 1" in err
+    assert "no Hopf point found near omega = 1, K = 1" in err and "--omega W" in err

@@ -43,6 +43,7 @@ def run_normal_form_model(args) -> int:
     """Hopf point refined in ``(omega, P)``, ``l1``, ``criticality``, ``c1``, ``lam'(P)``."""
     import mpmath
 
+    from ..bifurcation.normal_form import NormalFormError
     from ..models.normal_form import first_lyapunov, orbit_estimate, refine_hopf
     from .model_commands import load_model, model_params
     _check_flags(args)
@@ -51,7 +52,11 @@ def run_normal_form_model(args) -> int:
         raise ValueError(f"--free: {args.free!r} is not a parameter of the model "
                          f"{list(model.parameters)}")
     digits = args.digits
-    params, omega = refine_hopf(model, model_params(args), args.omega, args.free, dps=digits)
+    try:
+        params, omega = refine_hopf(model, model_params(args), args.omega, args.free,
+                                    dps=digits)
+    except NormalFormError as exc:
+        raise NormalFormError(f"{exc} (--omega W, --set {args.free}=V)") from None
     nf = first_lyapunov(model, params, omega, dps=digits, parameter=args.free)
     nf_float = first_lyapunov(model, {k: float(v) for k, v in params.items()}, float(omega),
                               parameter=args.free)

@@ -187,37 +187,32 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
     """``(params, omega)`` with ``det Delta(i omega) = 0`` solved for ``(omega, parameter)``
     at ``dps`` digits; ``params[parameter]`` is an ``mpf``.
 
-    From the start ``(omega, params[parameter])`` the Hopf point is first found in float
-    by :func:`ddecont.models.hopf_start.follow_to_hopf`: the characteristic root that
-    Newton's method reaches from ``i omega`` at the start is followed in ``parameter``
-    (damped steps, halved where they leave the model's domain: positive delays, an
-    equilibrium where the right-hand side is defined) to where it crosses the imaginary
-    axis.  That is the Hopf point a rough start lands on: where *that* root crosses,
-    usually the nearest crossing of it in ``parameter``, not necessarily the nearest Hopf
-    point of all.  Newton in mpmath then polishes ``(omega, parameter)`` to ``dps``
-    digits.
-
-    Raises
-    ------
-    NormalFormError
-        No Hopf point found from the start, or the polish does not converge; the message
-        names the start and the last iterate.
-    ModelError
-        Bad parameters or equilibrium at the start itself.
+    Found first in float by :func:`ddecont.bifurcation.hopf_start.follow_to_hopf`, whose
+    docstring states which point a rough start lands on (where the root near ``i omega``,
+    followed in ``parameter`` by damped steps kept in the model's domain, crosses the
+    imaginary axis), then polished by Newton in mpmath.  Raises ``NormalFormError`` where
+    no Hopf point is found (naming the start and the last iterate) or the polish fails;
+    ``ModelError`` for bad parameters or equilibrium at the start itself.
     """
-    from .hopf_start import follow_to_hopf
+    from ..bifurcation.hopf_start import follow_to_hopf
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
     from .._validation import check_finite
     check_finite("omega", omega)
-    dps = check_dps(dps)
+    dps, tay = check_dps(dps), taylor(model)
+
+    def matrices(p):        # float Delta at parameter = p; ModelError outside the domain
+        pf = _params(model, {**(params or {}), parameter: p}, False)
+        pt = tay.at(pf, _equilibrium(model, pf, pf, equilibrium, False), False)
+        return pt.A, pt.taus
+
     with mpmath.workdps(dps + 10):
         base = _params(model, params, True)
         pf = _params(model, params, False)
         eq0 = _equilibrium(model, pf, base, equilibrium, True)
-        p_start, w_start = follow_to_hopf(model, pf, abs(float(omega)), parameter,
-                                          equilibrium)[:2]
+        p_start, w_start = follow_to_hopf(matrices, pf[parameter], abs(float(omega)),
+                                          parameter)[:2]
 
         def F(x):
             pv = dict(base)
@@ -238,9 +233,7 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
                                   f"model is defined ({exc})") from None
         if not res.converged:
             raise NormalFormError(f"{failed}: {res.message}")
-        out = dict(base)
-        out[parameter] = +res.x[1]
-        return out, +res.x[0]
+        return {**base, parameter: +res.x[1]}, +res.x[0]
 
 
 def orbit_estimate(model, nf: HopfNormalForm, dmu):

@@ -1,28 +1,33 @@
-"""A Hopf point from a rough start ``(omega, p)``: the float stage of
-:func:`ddecont.models.normal_form.refine_hopf`.
+"""A Hopf point from a rough start ``(omega, p)`` of ``det Delta(lam; p) = 0``, in float (the
+first stage of :func:`ddecont.models.normal_form.refine_hopf`, before its mpmath polish).
+
+``Delta(lam; p) = lam I - A_0(p) - sum_k A_k(p) exp(-lam tau_k(p))`` is given by a callable
+``matrices(p) -> (A, taus)`` that raises ``ValueError`` (or ``ArithmeticError``) where
+``p`` is outside the problem's domain.
 
 Which Hopf point a start lands on (the rule, stated once):
 
-1. At the start's parameters, Newton's method in ``lam`` on ``det Delta(lam) = 0``
-   from ``lam = i omega`` gives a characteristic root ``lam_0`` of the equilibrium.
-2. That root is followed as a continuous function ``lam(p)`` of the free parameter
-   ``p``, and Newton's method (derivative by a finite difference of the followed root)
-   solves ``Re lam(p) = 0``.  Each step ``dp = -Re lam / Re lam'(p)`` is at most
-   ``max(1, |p|)`` and is halved while the new parameters leave the model's domain
-   (a delay not positive, an equilibrium that cannot be found or where the right-hand
-   side is not defined) or while the root found there is not the followed one (it must
-   lie within a quarter of the predicted move of the tangent prediction
-   ``lam + lam'(p) dp``).
+1. At ``p0``, Newton's method in ``lam`` on ``det Delta(lam) = 0`` from ``lam = i omega``
+   (damped: the step is halved until ``|det Delta|`` decreases) gives a characteristic
+   root ``lam_0``, in practice the root near ``i omega``.
+2. That root is followed as a continuous function ``lam(p)`` of the free parameter and
+   Newton's method solves ``Re lam(p) = 0`` (``Re lam'(p)`` by a finite difference of the
+   followed root).  A step ``dp = -Re lam / Re lam'(p)`` is at most ``max(1, |p|)`` and is
+   halved while ``p + dp`` is outside the domain (``matrices`` raises: for a model, a
+   delay not positive, an equilibrium that cannot be found or where the right-hand side
+   is not defined) or while the root found there is not the one followed (farther than a
+   quarter of the predicted move from the tangent prediction ``lam + lam'(p) dp``).
 3. The Hopf point is ``(|Im lam|, p)`` where ``Re lam`` vanishes.
 
-So the start lands on the Hopf point where *the root nearest* ``i omega`` *crosses the
-imaginary axis*, first reached from ``p`` in the direction in which ``Re lam`` goes to
-zero: usually the nearest crossing in ``p`` of that root, not necessarily the nearest
-Hopf point of all roots.  Where no such crossing is reached (the root does not cross,
-the root is lost, or it crosses on the real axis, a steady-state bifurcation), a
-:class:`~ddecont.bifurcation.normal_form.NormalFormError` says so with the start and
-the last iterate.  Nothing here raises the model's domain errors of an iterate as if
-they were the user's input.
+So a start lands where *its* root (the one near ``i omega``) crosses the imaginary axis,
+on the side of ``p0`` towards which ``Re lam`` goes to zero: usually the crossing of that
+root nearest ``p0``, not necessarily the nearest Hopf point of all roots.  Where none is
+reached -- ``Re lam`` does not change with ``p``, tends to zero only as ``p`` moves more
+than ``FAR * max(1, |p0|)`` away (no crossing on that side), the root cannot be followed
+further, or it crosses at ``lam = 0`` (a steady-state bifurcation) -- a
+:class:`~ddecont.bifurcation.normal_form.NormalFormError` says so, naming the start, the
+root followed and the last iterate.  A domain error at an iterate is never raised as if
+it were the caller's input.
 """
 
 from __future__ import annotations
@@ -31,10 +36,8 @@ import math
 
 import numpy as np
 
-from ..bifurcation._nf_arith import characteristic_matrix
-from ..bifurcation.normal_form import NormalFormError
-from .parse import ModelError
-from .taylor import taylor
+from ._nf_arith import characteristic_matrix
+from .normal_form import NormalFormError
 
 __all__ = ["follow_to_hopf", "MAX_STEPS"]
 
@@ -44,26 +47,24 @@ MAX_STEPS = 60
 ZERO_RTOL = 1e-12
 #: Newton on ``Re lam(p)`` gives up once ``|p - p_start| > FAR * max(1, |p_start|)``.
 FAR = 100.0
-_DOMAIN = (ModelError, ValueError, ArithmeticError, np.linalg.LinAlgError)
+_DOMAIN = (ValueError, ArithmeticError, np.linalg.LinAlgError)
 
 
 class _Lost(Exception):
     """No root or no valid parameters at a trial point (the step is halved)."""
 
 
-def _root(model, params, parameter, p, lam0, equilibrium):
-    """The characteristic root Newton reaches from ``lam0`` at ``params`` with
-    ``parameter = p``; :class:`_Lost` outside the model's domain or without convergence."""
-    from .normal_form import _equilibrium, _params
+def _root(matrices, p, lam0):
+    """The characteristic root Newton reaches from ``lam0`` at ``p``; :class:`_Lost` outside
+    the domain or without convergence."""
     try:
-        pf = _params(model, {**params, parameter: p}, False)
-        eq = _equilibrium(model, pf, pf, equilibrium, False)
-        pt = taylor(model).at(pf, eq, False)
+        A, taus = matrices(p)
     except _DOMAIN as exc:
         raise _Lost(str(exc)) from None
-    A = [np.asarray(a, dtype=complex) for a in pt.A]
+    A = [np.asarray(a, dtype=complex) for a in A]
+    taus = [float(t) for t in taus]
     with np.errstate(all="ignore"):
-        lam = _damped_newton(A, pt.taus, complex(lam0))
+        lam = _damped_newton(A, taus, complex(lam0))
     if lam is None:
         raise _Lost(f"Newton's method in lam from {_c(complex(lam0))} finds no "
                     f"characteristic root")
@@ -108,20 +109,22 @@ def _fmt(p, lam):
     return f"{p:.10g}, lam = {_c(lam)}"
 
 
-def follow_to_hopf(model, params: dict, omega: float, parameter: str, equilibrium=None):
-    """``(p, omega)`` of the Hopf point the start lands on (module docstring), in float.
+def follow_to_hopf(matrices, p0: float, omega: float, parameter: str = "p"):
+    """``(p, omega, info)`` of the Hopf point the start ``(omega, p0)`` lands on (module
+    docstring), in float.
 
     Parameters
     ----------
-    model : DDEModel
-    params : dict
-        Valid float parameters (the start's ``parameter`` value among them).
+    matrices : callable
+        ``matrices(p) -> (A, taus)``: ``A = [A_0, ..., A_m]`` (``n x n``) and the delays
+        ``taus = [tau_1, ..., tau_m]`` at the free parameter ``p``; raises ``ValueError``
+        or ``ArithmeticError`` outside the domain.
+    p0 : float
+        The start's parameter value (in the domain).
     omega : float
         Frequency guess, ``> 0``.
     parameter : str
-        The free parameter ``p``.
-    equilibrium : mapping, optional
-        A fixed equilibrium (as :func:`~ddecont.models.normal_form.refine_hopf`).
+        Name of ``p`` in messages.
 
     Returns
     -------
@@ -132,13 +135,14 @@ def follow_to_hopf(model, params: dict, omega: float, parameter: str, equilibriu
     Raises
     ------
     NormalFormError
-        No Hopf point reached: the message names the start and the last iterate.
+        No Hopf point reached: the message names the start, the root followed and the
+        last iterate.
     """
-    p0 = float(params[parameter])
+    p0 = float(p0)
     where = f"no Hopf point found near omega = {omega:g}, {parameter} = {p0:g}"
-    hint = f"; try another omega guess (--omega) or start (--set {parameter}=...)"
+    hint = f"; try another omega guess or another start {parameter}"
     try:
-        lam = _root(model, params, parameter, p0, 1j * float(omega), equilibrium)
+        lam = _root(matrices, p0, 1j * float(omega))
     except _Lost as exc:
         raise NormalFormError(f"{where}: {exc}{hint}") from None
     lam0, p = lam, p0
@@ -155,7 +159,7 @@ def follow_to_hopf(model, params: dict, omega: float, parameter: str, equilibriu
             raise fail(f"Re lam goes to 0 only as {parameter} moves far from the start "
                        f"(no crossing on this side)")
         try:
-            p, lam = _step(model, params, parameter, p, lam, equilibrium)
+            p, lam = _step(matrices, parameter, p, lam)
         except _Lost as exc:
             raise fail(str(exc)) from None
     if abs(lam.imag) <= 1e-8 * max(1.0, abs(lam)):
@@ -164,13 +168,13 @@ def follow_to_hopf(model, params: dict, omega: float, parameter: str, equilibriu
     return p, abs(lam.imag), {"root_at_start": [lam0.real, lam0.imag], "steps": it}
 
 
-def _step(model, params, parameter, p, lam, equilibrium):
+def _step(matrices, parameter, p, lam):
     """One damped Newton step on ``Re lam(p) = 0`` (module docstring, rule 2)."""
     h = 1e-7 * max(1.0, abs(p))
     try:
-        dl = (_root(model, params, parameter, p + h, lam, equilibrium) - lam) / h
+        dl = (_root(matrices, p + h, lam) - lam) / h
     except _Lost:
-        dl = (lam - _root(model, params, parameter, p - h, lam, equilibrium)) / h
+        dl = (lam - _root(matrices, p - h, lam)) / h
     if not (math.isfinite(dl.real) and dl.real != 0):
         raise _Lost(f"Re lam does not change with {parameter} (d lam/d{parameter} = "
                     f"{dl:.3g})")
@@ -181,7 +185,7 @@ def _step(model, params, parameter, p, lam, equilibrium):
     while s * abs(dp) > 1e-15 * max(1.0, abs(p)):
         pn, pred = p + s * dp, lam + s * dp * dl
         try:
-            new = _root(model, params, parameter, pn, pred, equilibrium)
+            new = _root(matrices, pn, pred)
             if abs(new - pred) <= 0.25 * abs(pred - lam) + 1e-10 * max(1.0, abs(lam)):
                 return pn, new
             last = f"the root at {parameter} = {pn:.6g} is not the one followed"
