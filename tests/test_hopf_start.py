@@ -80,11 +80,15 @@ def test_two_neuron_start_whose_undamped_newton_step_left_the_domain():
         assert abs(params["tau"] - (mpmath.pi / 2 - mpmath.atan(om)) / om) < _tiny()
 
 
-@pytest.mark.parametrize("tau0, w0, k", [(15.0, 0.45, 1), (15.0, 0.6, 1), (3.0, 0.3, 0),
-                                         (10.0, 0.45, 0), (25.0, 0.6, 2)])
-def test_nicholson_rough_starts(tau0, w0, k):
+@pytest.mark.parametrize("tau0, w0, k, side", [
+    (15.0, 0.45, 1, "Newton"), (15.0, 0.6, 1, "Newton"), (3.0, 0.3, 0, "Newton"),
+    (10.0, 0.45, 0, "Newton"), (25.0, 0.6, 2, "Newton"),
+    # the root near 0.2i at tau = 15 crossed at tau_0 and Re lam -> 0+ as tau -> inf:
+    # Newton heads off to large tau, the root is followed back to tau_0
+    (15.0, 0.2, 0, "other"), (40.0, 0.45, 0, "other")])
+def test_nicholson_rough_starts(tau0, w0, k, side):
     """The float stage lands on the closed-form Hopf delay tau_k (the crossing nearest the
-    start of the root nearest i omega)."""
+    start of the root near i omega)."""
     d, p = 0.175, 8.0
     c = d * (1 - math.log(p / d))
     om = math.sqrt(c * c - d * d)
@@ -93,7 +97,7 @@ def test_nicholson_rough_starts(tau0, w0, k):
     tau, w, info = follow_to_hopf(matrices, tau0, w0, "tau")
     assert tau == pytest.approx((math.acos(d / c) + 2 * math.pi * k) / om, rel=1e-9)
     assert w == pytest.approx(om, rel=1e-9)
-    assert info["steps"] < 20
+    assert info["side"] == side and info["steps"] < 20
 
 
 def test_no_hopf_point_for_any_delay_says_so():

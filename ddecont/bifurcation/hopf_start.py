@@ -17,14 +17,19 @@ Which Hopf point a start lands on (the rule, stated once):
    delay not positive, an equilibrium that cannot be found or where the right-hand side
    is not defined) or while the root found there is not the one followed (farther than a
    quarter of the predicted move from the tangent prediction ``lam + lam'(p) dp``).
-3. The Hopf point is ``(|Im lam|, p)`` where ``Re lam`` vanishes.
+3. Where those steps only drive ``Re lam`` to zero as ``p`` runs off (``|p - p0| >
+   FAR * max(1, |p0|)``: no crossing on that side), the root is followed from ``p0`` the
+   other way (steps growing by 1.5, halved where not accepted as in 2) to the first step
+   across which ``Re lam`` changes sign, and Newton resumes there.
+4. The Hopf point is ``(|Im lam|, p)`` where ``Re lam`` vanishes.
 
-So a start lands where *its* root (the one near ``i omega``) crosses the imaginary axis,
-on the side of ``p0`` towards which ``Re lam`` goes to zero: usually the crossing of that
-root nearest ``p0``, not necessarily the nearest Hopf point of all roots.  Where none is
-reached -- ``Re lam`` does not change with ``p``, tends to zero only as ``p`` moves more
-than ``FAR * max(1, |p0|)`` away (no crossing on that side), the root cannot be followed
-further, or it crosses at ``lam = 0`` (a steady-state bifurcation) -- a
+So a start lands where *its* root (the one near ``i omega``) crosses the imaginary axis:
+on the side of ``p0`` towards which ``Re lam`` heads, else the nearest crossing on the
+other side.  That is usually the crossing of that root nearest ``p0``, not necessarily the
+nearest Hopf point of all roots (``info["side"]`` says which side: ``"Newton"`` or
+``"other"``).  Where none is reached -- ``Re lam`` does not change with ``p``, it crosses
+on neither side (within ``FAR`` or the domain), the root cannot be followed further, or it
+crosses at ``lam = 0`` (a steady-state bifurcation) -- a
 :class:`~ddecont.bifurcation.normal_form.NormalFormError` says so, naming the start, the
 root followed and the last iterate.  A domain error at an iterate is never raised as if
 it were the caller's input.
@@ -54,13 +59,17 @@ class _Lost(Exception):
     """No root or no valid parameters at a trial point (the step is halved)."""
 
 
+class _Domain(_Lost):
+    """The trial parameter is outside the domain (``matrices`` raised)."""
+
+
 def _root(matrices, p, lam0):
     """The characteristic root Newton reaches from ``lam0`` at ``p``; :class:`_Lost` outside
     the domain or without convergence."""
     try:
         A, taus = matrices(p)
     except _DOMAIN as exc:
-        raise _Lost(str(exc)) from None
+        raise _Domain(str(exc)) from None
     A = [np.asarray(a, dtype=complex) for a in A]
     taus = [float(t) for t in taus]
     with np.errstate(all="ignore"):
@@ -129,8 +138,8 @@ def follow_to_hopf(matrices, p0: float, omega: float, parameter: str = "p"):
     Returns
     -------
     tuple
-        ``(p, omega, info)``: ``info`` has ``root_at_start`` (``[re, im]`` of ``lam_0``)
-        and ``steps``.
+        ``(p, omega, info)``: ``info`` has ``root_at_start`` (``[re, im]`` of ``lam_0``),
+        ``steps`` (Newton steps of the last stage) and ``side`` (rule 3).
 
     Raises
     ------
@@ -142,53 +151,126 @@ def follow_to_hopf(matrices, p0: float, omega: float, parameter: str = "p"):
     where = f"no Hopf point found near omega = {omega:g}, {parameter} = {p0:g}"
     hint = f"; try another omega guess or another start {parameter}"
     try:
-        lam = _root(matrices, p0, 1j * float(omega))
+        lam0 = _root(matrices, p0, 1j * float(omega))
     except _Lost as exc:
         raise NormalFormError(f"{where}: {exc}{hint}") from None
-    lam0, p = lam, p0
+    far = FAR * max(1.0, abs(p0))
+    side = "Newton"
+    try:
+        p, lam, steps = _to_axis(matrices, parameter, p0, lam0, p0, far)
+    except _Far as exc:      # no crossing on Newton's side: march the other way (rule 3)
+        side = "other"
+        try:
+            pb, lb = _march(matrices, parameter, p0, lam0, -exc.direction, far)
+            p, lam, steps = _to_axis(matrices, parameter, pb, lb, p0, far)
+        except _Stop as exc2:
+            raise NormalFormError(f"{where}: {exc} ({_last(parameter, exc)}); on the other "
+                                  f"side {exc2} ({_last(parameter, exc2)}); the root followed "
+                                  f"from lam = {_c(lam0)}{hint}") from None
+    except _Stop as exc:
+        raise NormalFormError(f"{where}: {exc}; the root followed from lam = {_c(lam0)}, "
+                              f"{_last(parameter, exc)}{hint}") from None
+    if abs(lam.imag) <= 1e-8 * max(1.0, abs(lam)):
+        raise NormalFormError(f"{where}: the root followed from lam = {_c(lam0)} crosses the "
+                              f"imaginary axis at lam = 0 ({parameter} = {p:.10g}): a "
+                              f"steady-state bifurcation, not a Hopf point{hint}")
+    return p, abs(lam.imag), {"root_at_start": [lam0.real, lam0.imag], "steps": steps,
+                              "side": side}
 
-    def fail(why):
-        return NormalFormError(f"{where}: {why}; the root followed from lam = {_c(lam0)}, "
-                               f"last iterate {parameter} = {_fmt(p, lam)}{hint}")
+
+class _Stop(Exception):
+    """The root followed reached no crossing; ``p``, ``lam``: the last iterate."""
+
+    def __init__(self, why, p, lam):
+        super().__init__(why)
+        self.p, self.lam = p, lam
+
+
+class _Far(_Stop):
+    """Newton on ``Re lam(p)`` heads away without a crossing (``direction`` of its steps)."""
+
+    def __init__(self, why, p, lam, direction):
+        super().__init__(why, p, lam)
+        self.direction = direction
+
+
+def _last(parameter, exc):
+    return f"last iterate {parameter} = {_fmt(exc.p, exc.lam)}"
+
+
+def _to_axis(matrices, parameter, p, lam, p0, far):
+    """Newton on ``Re lam(p) = 0`` from ``(p, lam)`` (rule 2): ``(p, lam, steps)``."""
     for it in range(MAX_STEPS + 1):
         if abs(lam.real) <= ZERO_RTOL * max(1.0, abs(lam)):
-            break
+            return p, lam, it
         if it == MAX_STEPS:
-            raise fail(f"Re lam did not reach 0 in {MAX_STEPS} steps")
-        if abs(p - p0) > FAR * max(1.0, abs(p0)):
-            raise fail(f"Re lam goes to 0 only as {parameter} moves far from the start "
-                       f"(no crossing on this side)")
+            raise _Stop(f"Re lam did not reach 0 in {MAX_STEPS} steps", p, lam)
+        if abs(p - p0) > far:
+            raise _Far(f"Re lam goes to 0 only as {parameter} moves far from the start",
+                       p, lam, math.copysign(1.0, p - p0))
         try:
             p, lam = _step(matrices, parameter, p, lam)
         except _Lost as exc:
-            raise fail(str(exc)) from None
-    if abs(lam.imag) <= 1e-8 * max(1.0, abs(lam)):
-        raise fail(f"the root crosses the imaginary axis at lam = 0 ({parameter} = {p:.10g}): "
-                   f"a steady-state bifurcation, not a Hopf point")
-    return p, abs(lam.imag), {"root_at_start": [lam0.real, lam0.imag], "steps": it}
+            raise _Stop(str(exc), p, lam) from None
+
+
+def _march(matrices, parameter, p, lam, direction, far):
+    """Follow the root from ``p`` in ``direction`` (steps growing by 1.5, halved where not
+    accepted) to the first step across which ``Re lam`` changes sign (rule 3)."""
+    p0, h = p, 0.05 * max(1.0, abs(p))
+    for _ in range(4 * MAX_STEPS):
+        dl = _slope(matrices, p, lam)
+        while True:
+            pn = p + direction * h
+            try:
+                new = _track(matrices, p, lam, dl, pn)
+                break
+            except _Lost as exc:
+                h /= 2
+                if h < 1e-12 * max(1.0, abs(p)):
+                    why = (f"the domain ends at {parameter} = {p:.6g}, with no crossing"
+                           if isinstance(exc, _Domain) else
+                           f"the root cannot be followed further ({exc})")
+                    raise _Stop(why, p, lam) from None
+        if (new.real > 0) != (lam.real > 0):
+            return pn, new
+        p, lam, h = pn, new, 1.5 * h
+        if abs(p - p0) > far:
+            raise _Stop(f"no crossing up to {parameter} = {p:.6g}", p, lam)
+    raise _Stop(f"no crossing in {4 * MAX_STEPS} steps", p, lam)
+
+
+def _slope(matrices, p, lam):
+    """``lam'(p)`` by a forward (backward at the domain's edge) difference."""
+    h = 1e-7 * max(1.0, abs(p))
+    try:
+        return (_root(matrices, p + h, lam) - lam) / h
+    except _Lost:
+        return (lam - _root(matrices, p - h, lam)) / h
+
+
+def _track(matrices, p, lam, dl, pn):
+    """The followed root at ``pn``: found from the tangent prediction and within a quarter
+    of the predicted move of it; :class:`_Lost` otherwise."""
+    pred = lam + (pn - p) * dl
+    new = _root(matrices, pn, pred)
+    if abs(new - pred) <= 0.25 * abs(pred - lam) + 1e-10 * max(1.0, abs(lam)):
+        return new
+    raise _Lost(f"the root at {pn:.6g} is not the one followed")
 
 
 def _step(matrices, parameter, p, lam):
     """One damped Newton step on ``Re lam(p) = 0`` (module docstring, rule 2)."""
-    h = 1e-7 * max(1.0, abs(p))
-    try:
-        dl = (_root(matrices, p + h, lam) - lam) / h
-    except _Lost:
-        dl = (lam - _root(matrices, p - h, lam)) / h
+    dl = _slope(matrices, p, lam)
     if not (math.isfinite(dl.real) and dl.real != 0):
         raise _Lost(f"Re lam does not change with {parameter} (d lam/d{parameter} = "
                     f"{dl:.3g})")
     dp = -lam.real / dl.real
-    cap = max(1.0, abs(p))
-    s = min(1.0, cap / abs(dp))
+    s = min(1.0, max(1.0, abs(p)) / abs(dp))
     last = "the step is not accepted"
     while s * abs(dp) > 1e-15 * max(1.0, abs(p)):
-        pn, pred = p + s * dp, lam + s * dp * dl
         try:
-            new = _root(matrices, pn, pred)
-            if abs(new - pred) <= 0.25 * abs(pred - lam) + 1e-10 * max(1.0, abs(lam)):
-                return pn, new
-            last = f"the root at {parameter} = {pn:.6g} is not the one followed"
+            return p + s * dp, _track(matrices, p, lam, dl, p + s * dp)
         except _Lost as exc:
             last = str(exc)
         s /= 2
