@@ -41,10 +41,13 @@ import math
 
 import numpy as np
 
+import mpmath
+
+from ..verify import mp_fd_jacobian, mp_newton
 from ._nf_arith import characteristic_matrix
 from .normal_form import NormalFormError
 
-__all__ = ["follow_to_hopf", "MAX_STEPS"]
+__all__ = ["follow_to_hopf", "polish_hopf", "MAX_STEPS"]
 
 #: Most Newton steps on ``Re lam(p) = 0`` before giving up.
 MAX_STEPS = 60
@@ -275,3 +278,29 @@ def _step(matrices, parameter, p, lam):
             last = str(exc)
         s /= 2
     raise _Lost(f"the root cannot be followed further ({last})")
+
+
+def polish_hopf(F, x0, dps: int, what: str) -> list:
+    """``x`` with ``F(x) = 0`` (``F``: ``[Re, Im]`` of ``det Delta(i x_0)`` at ``p = x_1``, in
+    mpmath) by Newton at ``dps`` digits from the float Hopf point ``x0``.
+
+    First to the residual ``10**(5 - dps)`` (:func:`ddecont.verify.mp_newton`), then at
+    most three more steps until the last correction is below ``10**-dps`` relative: at a
+    simple root every one of the ``dps`` digits is then right.  At a multiple root (an
+    equivariant Hopf point, where Newton is only linear) those steps cannot meet that and
+    the residual-converged point is returned: only its residual is claimed.  A step that
+    leaves the domain (``F`` raises ``ValueError``) or no convergence raises
+    :class:`~ddecont.bifurcation.normal_form.NormalFormError` starting with ``what``.
+    """
+    J = mp_fd_jacobian(F, -(dps + 10) // 3)
+    try:
+        res = mp_newton(F, J, [mpmath.mpf(v) for v in x0], dps)
+        if res.converged:
+            fine = mp_newton(F, J, res.x, dps, maxiter=3, xtol=mpmath.mpf(10) ** -dps)
+            res = fine if fine.converged else res
+    except ValueError as exc:
+        raise NormalFormError(f"{what} failed: a Newton step left the parameters where the "
+                              f"problem is defined ({exc})") from None
+    if not res.converged:
+        raise NormalFormError(f"{what} failed: {res.message}")
+    return [+v for v in res.x]

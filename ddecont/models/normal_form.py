@@ -26,7 +26,7 @@ from .._result import JsonResult
 from ..bifurcation._nf_arith import Mp, determinant
 from ..bifurcation.normal_form import (HopfNormalForm, NormalFormError, amplitude_estimate,
                                        hopf_normal_form)
-from ..verify import check_dps, mp_fd_jacobian, mp_newton
+from ..verify import check_dps
 from .parse import ModelError
 from .taylor import taylor
 
@@ -190,11 +190,13 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
     Found first in float by :func:`ddecont.bifurcation.hopf_start.follow_to_hopf`, whose
     docstring states which point a rough start lands on (where the root near ``i omega``,
     followed in ``parameter`` by damped steps kept in the model's domain, crosses the
-    imaginary axis), then polished by Newton in mpmath.  Raises ``NormalFormError`` where
-    no Hopf point is found (naming the start and the last iterate) or the polish fails;
-    ``ModelError`` for bad parameters or equilibrium at the start itself.
+    imaginary axis), then polished by Newton in mpmath (:func:`~ddecont.bifurcation.
+    hopf_start.polish_hopf`: every digit at a simple root, the residual ``10**(5 - dps)``
+    at a multiple one).  Raises ``NormalFormError`` where no Hopf point is found
+    (naming the start and the last iterate) or the polish fails; ``ModelError`` for bad
+    parameters or equilibrium at the start itself.
     """
-    from ..bifurcation.hopf_start import follow_to_hopf
+    from ..bifurcation.hopf_start import follow_to_hopf, polish_hopf
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
@@ -215,25 +217,15 @@ def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibr
                                           parameter)[:2]
 
         def F(x):
-            pv = dict(base)
-            pv[parameter] = x[1]
+            pv = {**base, parameter: x[1]}
             eq = eq0 if equilibrium is not None else _equilibrium(
                 model, {k: float(v) for k, v in pv.items()}, pv, None, True)
             d = _det(model, pv, eq, x[0], True)
             return [mpmath.re(d), mpmath.im(d)]
 
-        failed = (f"Hopf point polish in (omega, {parameter}) from the float Hopf point "
-                  f"omega = {w_start:.15g}, {parameter} = {p_start:.15g} failed")
-        try:
-            res = mp_newton(F, mp_fd_jacobian(F, -(dps + 10) // 3),
-                            [mpmath.mpf(w_start), mpmath.mpf(p_start)], dps,
-                            xtol=mpmath.mpf(10) ** -dps)
-        except ModelError as exc:     # a Newton step left the model's domain
-            raise NormalFormError(f"{failed}: a Newton step left the parameters where the "
-                                  f"model is defined ({exc})") from None
-        if not res.converged:
-            raise NormalFormError(f"{failed}: {res.message}")
-        return {**base, parameter: +res.x[1]}, +res.x[0]
+        x = polish_hopf(F, [w_start, p_start], dps, f"Hopf point polish in (omega, "
+                        f"{parameter}) from omega = {w_start:.15g}, {parameter} = {p_start:.15g}")
+        return {**base, parameter: x[1]}, x[0]
 
 
 def orbit_estimate(model, nf: HopfNormalForm, dmu):
