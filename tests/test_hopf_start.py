@@ -39,12 +39,13 @@ def _tiny(dps=30):
 @pytest.mark.parametrize("r0, w0", [(1.0, 1.0), (2.5, 1.5), (1.2, 2.0), (0.8, 1.3),
                                     (1.5, 0.5)])
 def test_hutchinson_free_r_rough_starts_land_on_r_pi_over_2(r0, w0):
-    """tau = 1: every start near the first branch (k = 0) lands on r = omega = pi/2 to 30
-    digits, and l1 there is Wright's closed form."""
+    """tau = 1: every start near the first branch (k = 0) lands on r = omega = pi/2 with
+    all 30 digits right (a simple root: the polish's last correction is below 1e-30), and
+    l1 there is Wright's closed form."""
     params, w = refine_hopf(HUTCH, {"r": r0}, w0, "r", dps=30)
     with mpmath.workdps(40):
-        assert abs(params["r"] - mpmath.pi / 2) < _tiny()
-        assert abs(w - mpmath.pi / 2) < _tiny()
+        assert abs(params["r"] - mpmath.pi / 2) < mpmath.mpf(10) ** -32
+        assert abs(w - mpmath.pi / 2) < mpmath.mpf(10) ** -32
     nf = first_lyapunov(HUTCH, params, w, dps=30, parameter="r")
     with mpmath.workdps(40):
         closed = -2 * (3 * mpmath.pi - 2) / (5 * (4 + mpmath.pi ** 2))
