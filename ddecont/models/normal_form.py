@@ -26,7 +26,7 @@ from .._result import JsonResult
 from ..bifurcation._nf_arith import Mp, determinant
 from ..bifurcation.normal_form import (HopfNormalForm, NormalFormError, amplitude_estimate,
                                        hopf_normal_form)
-from ..verify import check_dps, mp_fd_jacobian, mp_newton
+from ..verify import check_dps
 from .parse import ModelError
 from .taylor import taylor
 
@@ -185,43 +185,47 @@ def _det(model, pv, eq, omega, mp):
 
 def refine_hopf(model, params, omega, parameter: str, *, dps: int = 30, equilibrium=None):
     """``(params, omega)`` with ``det Delta(i omega) = 0`` solved for ``(omega, parameter)``
-    by Newton in mpmath at ``dps`` digits; ``params[parameter]`` is an ``mpf``.
+    at ``dps`` digits; ``params[parameter]`` is an ``mpf``.
 
-    Raises
-    ------
-    NormalFormError
-        If Newton does not converge.
+    Found first in float by :func:`ddecont.bifurcation.hopf_start.follow_to_hopf`, whose
+    docstring states which point a rough start lands on (where the root near ``i omega``,
+    followed in ``parameter`` by damped steps kept in the model's domain, crosses the
+    imaginary axis), then polished by Newton in mpmath (:func:`~ddecont.bifurcation.
+    hopf_start.polish_hopf`: every digit at a simple root, the residual ``10**(5 - dps)``
+    at a multiple one).  Raises ``NormalFormError`` where no Hopf point is found
+    (naming the start and the last iterate) or the polish fails; ``ModelError`` for bad
+    parameters or equilibrium at the start itself.
     """
+    from ..bifurcation.hopf_start import follow_to_hopf, polish_hopf
     if parameter not in model.parameters:
         raise ModelError(f"unknown parameter {parameter!r}; the model has "
                          f"{list(model.parameters)}")
     from .._validation import check_finite
     check_finite("omega", omega)
-    dps = check_dps(dps)
+    dps, tay = check_dps(dps), taylor(model)
+
+    def matrices(p):        # float Delta at parameter = p; ModelError outside the domain
+        pf = _params(model, {**(params or {}), parameter: p}, False)
+        pt = tay.at(pf, _equilibrium(model, pf, pf, equilibrium, False), False)
+        return pt.A, pt.taus
+
     with mpmath.workdps(dps + 10):
         base = _params(model, params, True)
-        eq0 = _equilibrium(model, _params(model, params, False), base, equilibrium, True)
+        pf = _params(model, params, False)
+        eq0 = _equilibrium(model, pf, base, equilibrium, True)
+        p_start, w_start = follow_to_hopf(matrices, pf[parameter], abs(float(omega)),
+                                          parameter)[:2]
 
         def F(x):
-            pv = dict(base)
-            pv[parameter] = x[1]
+            pv = {**base, parameter: x[1]}
             eq = eq0 if equilibrium is not None else _equilibrium(
                 model, {k: float(v) for k, v in pv.items()}, pv, None, True)
             d = _det(model, pv, eq, x[0], True)
             return [mpmath.re(d), mpmath.im(d)]
 
-        failed = f"Hopf point refinement in (omega, {parameter}) failed"
-        try:
-            res = mp_newton(F, mp_fd_jacobian(F, -(dps + 10) // 3),
-                            [mpmath.mpmathify(omega), base[parameter]], dps)
-        except ModelError as exc:     # a Newton step left the model's domain
-            raise NormalFormError(f"{failed}: a Newton step left the parameters where the "
-                                  f"model is defined ({exc}); give a closer guess") from None
-        if not res.converged:
-            raise NormalFormError(f"{failed}: {res.message}")
-        out = dict(base)
-        out[parameter] = +res.x[1]
-        return out, +res.x[0]
+        x = polish_hopf(F, [w_start, p_start], dps, f"Hopf point polish in (omega, "
+                        f"{parameter}) from omega = {w_start:.15g}, {parameter} = {p_start:.15g}")
+        return {**base, parameter: x[1]}, x[0]
 
 
 def orbit_estimate(model, nf: HopfNormalForm, dmu):
