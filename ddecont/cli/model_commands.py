@@ -147,17 +147,17 @@ def _ranges(args, p1, p2):
 
 
 def _curve(args):
-    from ..models.analysis import stability_locus
     if args.n is not None and not 2 <= args.n <= MAX_GRID:
         raise ValueError(f"parameter 'n' (--n, grid points in P1) must be from 2 to {MAX_GRID}, "
                          f"got {args.n}")
-    model = load_model(args)
-    if not args.free:
+    if not args.free:  # arguments first: a usage error costs no model loading
         raise ValueError("--free P1 P2 is required")
     p1, p2 = args.free
     if p1 == p2:
         raise ValueError("--free: the two free parameters must differ")
     r = _ranges(args, p1, p2)
+    from ..models.analysis import stability_locus
+    model = load_model(args)
     curve = stability_locus(model, args.kind, p1, p2, r[p1], r[p2],
                             n=25 if args.n is None else args.n, fixed=model_params(args),
                             progress=_progress(args, "curve"), **_resume(args),
@@ -221,8 +221,8 @@ def run_curve_model(args) -> int:
 
 def run_points_model(args) -> int:
     """Codimension-two points on the locus, refined in mpmath to ``--digits``."""
-    from ..models.points import refine_points
     model, curve = _curve(args)
+    from ..models.points import refine_points
     exact = dict(item.split("=", 1) for item in args.set or [])  # --set as typed: full precision
     pts = refine_points(model, curve, args.digits, {k.strip(): v for k, v in exact.items()})
     if args.json:
