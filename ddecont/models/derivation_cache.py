@@ -36,7 +36,7 @@ import numpy as np
 
 from .. import _cache
 from .._compiled import GeneratedCodeError, load_numpy_functions
-from .linearization import ModelDerivation
+from .linearization import ModelDerivation, symbolic_text
 
 __all__ = ["source_key", "lookup", "model_derivation", "model_record", "expected_functions",
            "RECORD"]
@@ -144,8 +144,61 @@ def model_record(model, lin) -> tuple[dict, dict]:
            "equilibrium": {v: str(e) for v, e in lin.equilibrium.items()},
            "repeated": int(k), "factor": h is not None,
            "jacobians": [k_ != 0 for k_ in lin.jacobians],
-           "code": numpy_source(table)}
+           "code": numpy_source(table), "text": None}
+    text = symbolic_text(lin)
+    if _text_problem(rec, text) is None:  # else printed from sympy each time, not cached
+        rec["text"] = text
     return rec, table
+
+
+def _text_problem(rec: dict, text) -> str | None:
+    """Why the printed derivation ``text`` of a record is refused, or ``None``: it must be
+    :func:`~ddecont.models.linearization.symbolic_text`'s layout for the record's sizes,
+    and every string an expression of the whitelist (names: parameters, equilibrium
+    unknowns, ``lam``; the equilibrium strings too)."""
+    from .._compiled import check_expression_text
+
+    m = rec["model"]
+    n, n_j = len(m["variables"]), len(rec["jacobians"])
+
+    def square(x):
+        return isinstance(x, list) and len(x) == n and all(
+            isinstance(r, list) and len(r) == n for r in x)
+
+    if not (isinstance(text, dict) and set(text) == {"jacobians", "characteristic_matrix",
+                                                      "determinant", "determinant_factored"}
+            and isinstance(text["jacobians"], list) and len(text["jacobians"]) == n_j
+            and all(isinstance(j, list) and len(j) == 2 and square(j[1])
+                    for j in text["jacobians"]) and square(text["characteristic_matrix"])):
+        return "malformed printed derivation"
+    strings = [text["determinant"], text["determinant_factored"],
+               *(e for row in text["characteristic_matrix"] for e in row),
+               *(s for k, A in text["jacobians"] for s in [k, *(e for row in A for e in row)]),
+               *rec["equilibrium"].values()]
+    names = set(m["parameters"]) | set(rec["equilibrium_names"]) | {"lam"}
+    try:
+        for e in strings:
+            if not isinstance(e, str):
+                return "malformed printed derivation"
+            check_expression_text(e, names, symbolic_exponents=True)
+    except GeneratedCodeError as exc:
+        return str(exc)
+    return None
+
+
+def record_text(rec: dict, key: str | None):
+    """The checked printed derivation of a record (see :func:`_text_problem`), or ``None``
+    when it has none; a refused one is reported once and its entry removed (the next run
+    re-derives and rewrites it; this one prints the derivation from sympy)."""
+    text = rec.get("text")
+    if text is None:
+        return None
+    problem = _text_problem(rec, text)
+    if problem is None:
+        return text
+    if key is not None:
+        _cache.discard(RECORD, key, problem, remove=True)
+    return None
 
 
 def _need(cond, what):
@@ -193,6 +246,7 @@ def check_record(rec) -> None:
     _need(isinstance(js, list) and 1 <= len(js) <= len(m["delays"]) + 1
           and all(isinstance(j, bool) for j in js), "jacobians")
     _need(isinstance(rec.get("code"), str), "code")
+    _need("text" in rec, "text")  # checked where it is used: record_text
 
 
 def _functions(rec: dict, table: dict | None):
@@ -284,6 +338,7 @@ def model_derivation(model, key: str | None, rec: dict | None = None) -> ModelDe
             memo["cf"] = characteristic(model, lin(), defaults)
         return memo["cf"]
 
+    d.cache_key = key
     if key is None:
         d.cf, d.cf_curves = built()
         return d

@@ -52,7 +52,20 @@ def state_characteristic(model) -> CharacteristicFunction:
     Its parameters are the model's parameters followed by the variable names
     (cached on the model).
     """
-    return model.memo("state_characteristic", lambda: _state_characteristic(model))
+    return model.memo("state_characteristic", lambda: _cached_state_characteristic(model))
+
+
+def _cached_state_characteristic(model) -> CharacteristicFunction:
+    """Through the derivation cache for a model file (entry ``model/state-characteristic``,
+    keyed by the file and this module: nothing is simplified warm)."""
+    from ..characteristic_cache import cached_characteristic
+    from .function_cache import entry_key
+
+    key = entry_key(model, __file__)
+    if key is None:
+        return _state_characteristic(model)
+    return cached_characteristic("model/state-characteristic", key,
+                                 lambda: _state_characteristic(model))
 
 
 def _state_characteristic(model) -> CharacteristicFunction:
@@ -76,29 +89,52 @@ def equilibrium_block(model) -> EquationBlock:
 
 
 def _equilibrium_block(model) -> EquationBlock:
+    from .function_cache import cached_functions
+
+    names = tuple(model.variables) + tuple(model.parameters)
+    n = len(model.variables)
+    _, fn = cached_functions(model, "model/equilibrium-block", __file__,
+                             lambda: _block_table(model), lambda meta: _block_expected(meta, model))
+    F = [fn[f"F_{i}"] for i in range(n)]
+    grads = {q: [fn[f"dF_{k}_{i}"] for i in range(n)] for k, q in enumerate(names)}
+
+    def a(v):  # numpy scalars: a negative base to a real power is nan, not complex
+        return [np.float64(v[q]) for q in names]
+
+    def residual(v):
+        x = a(v)
+        return np.asarray([f(*x) for f in F], dtype=float).ravel()
+
+    def gradient(v):
+        x = a(v)
+        return {q: np.asarray([g(*x) for g in gs], dtype=float).ravel() * np.ones(n)
+                for q, gs in grads.items()}
+
+    block = EquationBlock("equilibrium", n, residual, gradient, names)
+    return block
+
+
+def _block_table(model):
+    """Cold path: ``({}, table)`` of ``F(x; p)`` (delays collapsed) and its gradients."""
     cur, _, _, eqs = _collapsed(model)
     xs = [sp.Symbol(v) for v in model.variables]
     ps = [sp.Symbol(p) for p in model.parameters]
     Fv = sp.Matrix([e.xreplace(dict(zip(cur, xs))) for e in eqs])
     args = xs + ps
-    F = sp.lambdify(args, Fv, "numpy")
-    grads = {n: sp.lambdify(args, sp.diff(Fv, s), "numpy")
-             for n, s in zip(tuple(model.variables) + tuple(model.parameters), args)}
-    names = tuple(model.variables) + tuple(model.parameters)
+    table = {f"F_{i}": (args, Fv[i]) for i in range(len(xs))}
+    for k, s in enumerate(args):
+        dF = sp.diff(Fv, s)
+        table.update({f"dF_{k}_{i}": (args, dF[i]) for i in range(len(xs))})
+    return {}, table
 
-    def a(v):  # numpy scalars: a negative base to a real power is nan, not complex
-        return [np.float64(v[n]) for n in names]
 
-    def residual(v):
-        return np.asarray(F(*a(v)), dtype=float).ravel()
+def _block_expected(meta, model) -> dict:
+    from .function_cache import need
 
-    def gradient(v):
-        x = a(v)
-        return {n: np.asarray(g(*x), dtype=float).ravel() * np.ones(len(xs))
-                for n, g in grads.items()}
-
-    block = EquationBlock("equilibrium", len(xs), residual, gradient, names)
-    return block
+    need(meta == {}, "meta")
+    n, na = len(model.variables), len(model.variables) + len(model.parameters)
+    return {**{f"F_{i}": na for i in range(n)},
+            **{f"dF_{k}_{i}": na for k in range(na) for i in range(n)}}
 
 
 def _closed_forms(model, vals):

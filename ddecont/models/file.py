@@ -248,6 +248,15 @@ class DDEModel:
         if self.neutral_input is None:
             raise ModelError("neutral_roots: expected a list")
 
+    @property
+    def delay_labels(self) -> tuple:
+        """The delays as text (``str`` of each of :attr:`delays`, in order); a model read
+        from the cache answers from its record, without parsing the file."""
+        rec = self.__dict__.get("_cache", (None, None))[1]
+        if rec is not None and self.__dict__.get("_pending") is not None:
+            return tuple(rec["model"]["delays"])
+        return tuple(str(d) for d in self.delays)
+
     def _psyms_defaults(self) -> dict:
         return {self._psyms[p]: v for p, v in self.defaults.items()}
 

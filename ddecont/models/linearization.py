@@ -41,7 +41,8 @@ from .._validation import check_finite
 from ..characteristic import merge_params
 from .parse import ModelError
 
-__all__ = ["ModelDerivation", "delay_matrices", "parameter_values", "EQ_TOL"]
+__all__ = ["ModelDerivation", "delay_matrices", "parameter_values", "symbolic_text",
+           "EQ_TOL"]
 
 #: Largest equilibrium residual ``max|F(x*)|`` accepted from the numeric solver.
 EQ_TOL = 1e-9
@@ -81,6 +82,8 @@ def parameter_values(model, params) -> dict:
     """:func:`check_parameters` for ``model``; needs no derivation (the delays are
     lambdified once per model when it has none yet)."""
     d = model.__dict__.get("_derivation")
+    if d is None and model.__dict__.get("_cache", (None, None))[1] is not None:
+        d = model.derive()  # read from the cache: its delay functions, no sympy
     if d is not None:
         return d.parameter_values(params)
 
@@ -280,22 +283,47 @@ class ModelDerivation(JsonResult):
                 f"({self.equilibrium_source}), det = {self.determinant})")
 
     def to_dict(self) -> dict:
-        n = self.matrix.shape[0]
+        """The derivation as text; from the cache record's checked strings when it holds
+        them (:func:`~ddecont.models.derivation_cache.record_text`: no sympy then), else
+        printed from the symbolic derivation (the same strings)."""
+        from .derivation_cache import record_text
+
+        text = record_text(self._rec, getattr(self, "cache_key", None))
+        if text is None:
+            text = symbolic_text(self._symbolic)
         return {"model": self.model.name, "variables": list(self.model.variables),
                 "parameters": dict(self.model.defaults),
-                "delays": [str(d) for d in self.model.delays],
-                "equilibrium": {k: str(v) for k, v in self.equilibrium.items()},
+                "delays": list(self._rec["model"]["delays"]),
+                "equilibrium": dict(self._rec["equilibrium"]),
                 "equilibrium_kind": self.equilibrium_kind,
                 "equilibrium_source": self.equilibrium_source,
                 "closed_form_status": self.closed_form_status,
                 "equilibrium_message": self.equilibrium_message,
-                "jacobians": {str(k): [[str(A[i, j]) for j in range(n)] for i in range(n)]
-                              for k, A in self.jacobians.items()},
-                "characteristic_matrix": [[str(self.matrix[i, j]) for j in range(n)]
-                                          for i in range(n)],
-                "determinant": str(self.determinant),
-                "determinant_factored": str(self.factored),
-                "neutral_roots": [r.to_dict() for r in self.cf.neutral_roots]}
+                "jacobians": dict(text["jacobians"]),
+                "characteristic_matrix": text["characteristic_matrix"],
+                "determinant": text["determinant"],
+                "determinant_factored": text["determinant_factored"],
+                "neutral_roots": _neutral_records(self.cf)}
+
+
+def _neutral_records(cf) -> list:
+    from ..characteristic_cache import CompiledCharacteristicFunction
+
+    if isinstance(cf, CompiledCharacteristicFunction):  # the record's strings: no sympy
+        return cf.to_dict()["neutral_roots"]
+    return [r.to_dict() for r in cf.neutral_roots]
+
+
+def symbolic_text(lin) -> dict:
+    """The printed symbolic side of a linearisation (``ModelDerivation.to_dict``'s strings):
+    ``jacobians`` as ``[[delay, rows], ...]`` in order, ``characteristic_matrix``,
+    ``determinant``, ``determinant_factored``."""
+    n = lin.matrix.shape[0]
+    return {"jacobians": [[str(k), [[str(A[i, j]) for j in range(n)] for i in range(n)]]
+                          for k, A in lin.jacobians.items()],
+            "characteristic_matrix": [[str(lin.matrix[i, j]) for j in range(n)]
+                                      for i in range(n)],
+            "determinant": str(lin.determinant), "determinant_factored": str(lin.factored)}
 
 
 def delay_matrices(d: ModelDerivation, vals: dict):

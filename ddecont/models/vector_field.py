@@ -11,14 +11,15 @@ The model ``x'(t) = F(x(t), x(t - tau_1), ..., x(t - tau_m); p)`` becomes
 
 Parameters travel as one float vector in the model's parameter order, never as
 keyword arguments (a parameter may be named like a keyword of the engine).  All
-callables are generated from the model's sympy equations (``state_symbols``) by
-``sympy.lambdify``; nothing is written by hand.
+callables are generated from the model's sympy equations (``state_symbols``) as
+``sympy.lambdify`` prints them; nothing is written by hand.  For a model file they are
+cached with it (:mod:`ddecont.models.function_cache`, entry ``model/vector-field``):
+a warm vector field parses, differentiates and simplifies nothing.
 """
 
 from __future__ import annotations
 
 import numpy as np
-import sympy as sp
 
 __all__ = ["VectorField", "vector_field"]
 
@@ -45,26 +46,21 @@ class VectorField:
     """
 
     def __init__(self, model):
+        from .function_cache import cached_functions
+
         self.model = model
-        cur, delayed, rhs = model.state_symbols()
         self.variables, self.parameters = tuple(model.variables), tuple(model.parameters)
-        self.n, self.m = len(cur), len(model.delays)
-        lags = [delayed[d] for d in model.delays]
-        psyms = [sp.Symbol(p) for p in self.parameters]
-        args = list(cur) + [s for L in lags for s in L] + psyms
-        F = sp.Matrix(rhs)
-        self._f = sp.lambdify(args, list(rhs), "numpy")
-        blocks = [F.jacobian(cur)] + [F.jacobian(L) for L in lags]
-        self._jac = [sp.lambdify(args, list(B), "numpy") for B in blocks]
-        self._dp = [sp.lambdify(args, list(sp.diff(F, s)), "numpy") for s in psyms]
-        self._tau = sp.lambdify(psyms, list(model.delays), "numpy")
-        self._dtau = sp.lambdify(psyms, [[sp.diff(d, s) for s in psyms] for d in model.delays],
-                                 "numpy")
-        total = blocks[0]
-        for B in blocks[1:]:
-            total = total + B
-        self.translations = tuple(j for j in range(self.n)
-                                  if all(sp.simplify(e) == 0 for e in total[:, j]))
+        self.n, self.m = len(self.variables), len(model.delay_labels)
+        meta, fn = cached_functions(model, "model/vector-field", __file__,
+                                    lambda: _build(model), lambda meta: _expected(meta, self))
+        n, m, p = self.n, self.m, len(self.parameters)
+        self.translations = tuple(meta["translations"])
+        self._linear = meta["linear"]
+        self._f = _listed([fn[f"f_{i}"] for i in range(n)])
+        self._jac = [_listed([fn[f"J_{b}_{k}"] for k in range(n * n)]) for b in range(m + 1)]
+        self._dp = [_listed([fn[f"dp_{j}_{i}"] for i in range(n)]) for j in range(p)]
+        self._tau = _listed([fn[f"tau_{k}"] for k in range(m)])
+        self._dtau = _listed([fn[f"dtau_{k}_{j}"] for k in range(m) for j in range(p)])
 
     # ------------------------------------------------------------------ values
     def _args(self, x, ys, p):
@@ -125,10 +121,57 @@ class VectorField:
 
     def is_linear(self) -> bool:
         """Whether every right-hand side is linear (affine) in the states."""
-        cur, delayed, rhs = self.model.state_symbols()
-        states = list(cur) + [s for L in delayed.values() for s in L]
-        return all(sp.Poly(e, *states).total_degree() <= 1 if e.is_polynomial(*states) else False
-                   for e in rhs)
+        return self._linear
+
+
+def _listed(fns):
+    """One callable returning ``[g(*args) for g in fns]`` (what lambdify of a list returns)."""
+    return lambda *args: [g(*args) for g in fns]
+
+
+def _build(model):
+    """Cold path: ``(meta, table)`` of the vector field's functions (sympy)."""
+    import sympy as sp
+
+    cur, delayed, rhs = model.state_symbols()
+    n = len(cur)
+    lags = [delayed[d] for d in model.delays]
+    psyms = [sp.Symbol(p) for p in model.parameters]
+    args = list(cur) + [s for L in lags for s in L] + psyms
+    F = sp.Matrix(rhs)
+    blocks = [F.jacobian(cur)] + [F.jacobian(L) for L in lags]
+    table = {f"f_{i}": (args, e) for i, e in enumerate(rhs)}
+    for b, B in enumerate(blocks):
+        table.update({f"J_{b}_{k}": (args, e) for k, e in enumerate(B)})
+    for j, s in enumerate(psyms):
+        table.update({f"dp_{j}_{i}": (args, e) for i, e in enumerate(sp.diff(F, s))})
+    for k, d in enumerate(model.delays):
+        table[f"tau_{k}"] = (psyms, d)
+        table.update({f"dtau_{k}_{j}": (psyms, sp.diff(d, s)) for j, s in enumerate(psyms)})
+    total = blocks[0]
+    for B in blocks[1:]:
+        total = total + B
+    translations = [j for j in range(n) if all(sp.simplify(e) == 0 for e in total[:, j])]
+    states = list(cur) + [s for L in lags for s in L]
+    linear = all(sp.Poly(e, *states).total_degree() <= 1 if e.is_polynomial(*states) else False
+                 for e in rhs)
+    return {"translations": translations, "linear": bool(linear)}, table
+
+
+def _expected(meta: dict, vf: VectorField) -> dict:
+    """``{function: number of arguments}`` of a vector-field entry; ``meta`` checked."""
+    from .function_cache import check_int_list, need
+
+    need(set(meta) == {"translations", "linear"} and isinstance(meta["linear"], bool), "meta")
+    n, m, p = vf.n, vf.m, len(vf.parameters)
+    check_int_list(meta["translations"], n, "translations")
+    na = n * (m + 1) + p
+    exp = {f"f_{i}": na for i in range(n)}
+    exp.update({f"J_{b}_{k}": na for b in range(m + 1) for k in range(n * n)})
+    exp.update({f"dp_{j}_{i}": na for j in range(p) for i in range(n)})
+    exp.update({f"tau_{k}": p for k in range(m)})
+    exp.update({f"dtau_{k}_{j}": p for k in range(m) for j in range(p)})
+    return exp
 
 
 def vector_field(model) -> VectorField:
