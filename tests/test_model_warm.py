@@ -1,0 +1,269 @@
+"""Warm model-file paths beyond one-point stability (issue 13, item 2): the printed derivation
+(``model derive``), the vector field (``model orbits``), and the equilibrium branches'
+generic-state characteristic function and equation block (``model equilibria``) come from
+the content-keyed cache without simplifying; every entry read back is untrusted (tampered,
+truncated, planted code: one warning, re-derived, the same values)."""
+
+import json
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ddecont import _cache
+from ddecont.models.derivation_cache import RECORD
+from ddecont.models.equilibria import equilibrium_block, state_characteristic
+from ddecont.models.file import DDEModel
+from ddecont.models.vector_field import vector_field
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _cache_helpers import rewrite_entry  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = ROOT / "examples" / "models"
+HUT = MODELS / "hutchinson.toml"
+VF, BLOCK, STATE = "model/vector-field", "model/equilibrium-block", "model/state-characteristic"
+
+
+def _entry(cache_dir, name):
+    (path,) = [p for p in cache_dir.iterdir() if p.name.startswith(_cache._slug(name) + "-")]
+    return path
+
+
+# ---------------------------------------------------------------- what each entry evaluates
+X = np.array([[0.3, 1.7, -0.4]])
+Y = np.array([[1.1, 0.2, 2.5]])
+P = np.array([1.3, 2.0, 0.7])  # r, K, tau
+
+
+def _vf_values(model):
+    vf = vector_field(model)
+    return [vf.f(X, [Y], P), *vf.jacobians(X, [Y], P), *(vf.dfdp(X, [Y], P, j) for j in range(3)),
+            vf.delays(P), vf.delay_gradients(P), vf.translations, vf.is_linear()]
+
+
+def _block_values(model):
+    b = equilibrium_block(model)
+    out = []
+    for x in (0.3, 1.7, -0.4):
+        v = {"x": x, "r": 1.3, "K": 2.0, "tau": 0.7}
+        g = b.gradient(v)
+        out += [b.residual(v), *(g[k] for k in ("x", "r", "K", "tau"))]
+    return out
+
+
+LAM = np.array([0.3 + 1.1j, -0.2 + 2.5j, 1.0 + 0.0j, -1.5 - 0.7j])
+
+
+def _state_values(model):
+    cf = state_characteristic(model)
+    vals = {"r": 1.3, "K": 2.0, "tau": 0.7, "x": 0.9}
+    return [cf(LAM, vals), cf.dlam(LAM, vals), cf.modulus_bound(vals),
+            *(cf.dparam(q, LAM, vals) for q in cf.parameters)]
+
+
+VALUES = {VF: _vf_values, BLOCK: _block_values, STATE: _state_values}
+
+
+def _same(a, b):
+    return all(np.array_equal(np.asarray(x), np.asarray(y)) for x, y in zip(a, b, strict=True))
+
+
+def test_vector_field_and_block_match_closed_forms(cache):
+    """Hutchinson F = r x (1 - y/K): the cold and the warm functions against the hand
+    derivatives, and equal bit for bit."""
+    m = DDEModel.from_toml(HUT)
+    m.derive()  # stores the derivation record too: a warm model is then read from it
+    cold = _vf_values(m)
+    warm_model = DDEModel.from_toml(HUT)
+    warm = _vf_values(warm_model)
+    assert warm_model.__dict__.get("_pending") is not None  # the file was not parsed
+    assert _same(cold, warm)
+    x, y, (r, K, tau) = X[0], Y[0], P
+    f, A0, A1, dr, dK, dtau, taus, dtaus, tr, lin = warm
+    assert np.allclose(f[0], r * x * (1 - y / K), rtol=1e-15)
+    assert np.allclose(A0[:, 0, 0], r * (1 - y / K), rtol=1e-15)
+    assert np.allclose(A1[:, 0, 0], -r * x / K, rtol=1e-15)
+    assert np.allclose(dr[0], x * (1 - y / K)) and np.allclose(dK[0], r * x * y / K ** 2)
+    assert np.all(dtau == 0) and taus.tolist() == [tau] and dtaus.tolist() == [[0, 0, 1]]
+    assert tr == () and lin is False
+    b_cold = _block_values(DDEModel.from_toml(HUT))
+    b_warm = _block_values(DDEModel.from_toml(HUT))
+    assert _same(b_cold, b_warm)
+    for i, x in enumerate((0.3, 1.7, -0.4)):
+        F, gx, gr, gK, gt = b_warm[5 * i:5 * i + 5]
+        assert np.allclose(F, r * x * (1 - x / K)) and np.allclose(gx, r * (1 - 2 * x / K))
+        assert np.allclose(gr, x * (1 - x / K)) and np.allclose(gK, r * x ** 2 / K ** 2)
+        assert np.all(gt == 0)
+
+
+def test_state_characteristic_warm_equals_cold_and_closed_form(cache):
+    """det Delta about the state x: proportional to lam - r (1 - x/K) + (r x/K) e^{-lam tau}."""
+    cold = _state_values(DDEModel.from_toml(HUT))
+    warm = _state_values(DDEModel.from_toml(HUT))
+    assert _same(cold, warm)
+    r, K, tau, x = 1.3, 2.0, 0.7, 0.9
+    ref = LAM - r * (1 - x / K) + r * x / K * np.exp(-LAM * tau)
+    ratio = warm[0] / ref
+    assert np.allclose(ratio, ratio[0], rtol=1e-13) and abs(ratio[0]) > 0
+
+
+def test_translations_of_the_mean_field_model(cache):
+    """The swarm mean field depends on z(t - tau) - z(t) only: translations in z1 and z2."""
+    path = MODELS / "swarm_meanfield.toml"
+    cold = vector_field(DDEModel.from_toml(path))
+    warm = vector_field(DDEModel.from_toml(path))
+    assert cold.translations == warm.translations == (0, 1)
+    assert cold.is_linear() is warm.is_linear() is False
+
+
+def test_warm_paths_run_no_sympy_derivation(cache, monkeypatch):
+    """Once cached, none of the three builds simplifies, differentiates or lambdifies."""
+    for fn in VALUES.values():
+        fn(DDEModel.from_toml(HUT))
+    import sympy
+
+    def refuse(*a, **k):
+        raise AssertionError("sympy work on a warm path")
+
+    for name in ("simplify", "lambdify", "diff", "Matrix"):
+        monkeypatch.setattr(sympy, name, refuse)
+    for fn in VALUES.values():
+        fn(DDEModel.from_toml(HUT))
+
+
+PAYLOAD = "__import__('os').system('touch {marker}')"
+
+
+def _plant(code, marker):
+    """A payload statement at the top of the first function's body."""
+    return re.sub(r"^(def [^\n]*:\n)", lambda m: m.group(1) + "    x_ = " +
+                  PAYLOAD.format(marker=marker) + "\n", code, count=1, flags=re.M)
+
+
+def _cases(marker):
+    return {
+        "planted __import__": (lambda p: p.__setitem__("code", _plant(p["code"], marker)), True),
+        "attribute": (lambda p: p.__setitem__("code", _plant(p["code"], marker).replace(
+            PAYLOAD.format(marker=marker), "().__class__")), True),
+        "missing function": (lambda p: p.__setitem__("code", re.sub(
+            r"^def \w+\(", "def other(", p["code"], count=1, flags=re.M)), True),
+        "wrong hash": (lambda p: p.__setitem__("code", p["code"] + "\n"), False),
+        "truncated": (None, None),
+    }
+
+
+def _meta_case(name):
+    """A structurally wrong payload (rehashed) for each entry."""
+    return {VF: lambda p: p["meta"].__setitem__("translations", [7]),
+            BLOCK: lambda p: p["meta"].__setitem__("x", 1),
+            STATE: lambda p: p.__setitem__("parameters", ["__import__"])}[name]
+
+
+@pytest.mark.parametrize("name", [VF, BLOCK, STATE])
+@pytest.mark.parametrize("case", list(_cases("m")) + ["meta"])
+def test_hostile_entry_is_detected_and_rederived(cache, tmp_path, capsys, name, case):
+    marker = tmp_path / "MARKER"
+    cold = VALUES[name](DDEModel.from_toml(HUT))
+    path = _entry(cache, name)
+    if case == "truncated":
+        text = path.read_text()
+        path.write_text(text[: len(text) // 2])
+    elif case == "meta":
+        rewrite_entry(path, _meta_case(name), True)
+    else:
+        mutate, rehash = _cases(marker)[case]
+        rewrite_entry(path, mutate, rehash)
+    capsys.readouterr()
+    again = VALUES[name](DDEModel.from_toml(HUT))
+    err = capsys.readouterr().err
+    assert not marker.exists()
+    assert _same(cold, again)
+    assert err.count("\n") == 1 and "derivation cache" in err and "re-deriving" in err, err
+    VALUES[name](DDEModel.from_toml(HUT))  # rewritten: the next load is clean and silent
+    assert capsys.readouterr().err == ""
+
+
+# ---------------------------------------------------------------- model derive
+def _derive_dict(path):
+    return DDEModel.from_toml(path).derive().to_dict()
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in MODELS.glob("*.toml")))
+def test_printed_derivation_warm_equals_cold(cache, name):
+    cold = _derive_dict(MODELS / name)
+    m = DDEModel.from_toml(MODELS / name)
+    warm = m.derive().to_dict()
+    assert warm == cold
+    assert "_symbolic" not in m.derive().__dict__  # printed from the record, not re-derived
+
+
+def test_printed_derivation_of_two_delays_is_the_closed_form(cache):
+    """x' = -a x(t - tau1) - b x(t - tau2) - c x^3 at x = 0: A_0 = 0, A_k = -a, -b."""
+    _derive_dict(MODELS / "two_delays.toml")
+    d = _derive_dict(MODELS / "two_delays.toml")
+    assert d["jacobians"] == {"0": [["0"]], "tau1": [["-a"]], "tau2": [["-b"]]}
+    assert d["characteristic_matrix"] == [["a*exp(-lam*tau1) + b*exp(-lam*tau2) + lam"]]
+
+
+def _text_cases(marker):
+    pay = PAYLOAD.format(marker=marker)
+    return {
+        "planted __import__": lambda p: p["text"].__setitem__("determinant", pay),
+        "attribute": lambda p: p["text"]["characteristic_matrix"][0].__setitem__(
+            0, "lam.__class__"),
+        "layout": lambda p: p["text"].__setitem__("jacobians", [["0", "x"]]),
+        "not a string": lambda p: p["text"].__setitem__("determinant_factored", 3),
+    }
+
+
+@pytest.mark.parametrize("case", list(_text_cases("m")))
+def test_hostile_printed_derivation(cache, tmp_path, capsys, case):
+    marker = tmp_path / "MARKER"
+    path = MODELS / "two_delays.toml"
+    cold = _derive_dict(path)
+    rewrite_entry(_entry(cache, RECORD), _text_cases(marker)[case], True)
+    capsys.readouterr()
+    again = _derive_dict(path)
+    err = capsys.readouterr().err
+    assert not marker.exists() and again == cold
+    assert err.count("\n") == 1 and "re-deriving" in err, err
+    assert _derive_dict(path) == cold  # the entry was removed: re-derived and rewritten
+    m = DDEModel.from_toml(path)
+    assert m.derive().to_dict() == cold and "_symbolic" not in m.derive().__dict__
+    assert capsys.readouterr().err == ""
+
+
+def test_warm_derive_command_imports_no_sympy(tmp_path):
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "DDECONT_CACHE_DIR": str(tmp_path / "c")}
+    env.pop("DDECONT_NO_CACHE", None)
+    model = str(MODELS / "two_neuron.toml")
+    code = ("import sys, contextlib, io\nfrom ddecont.cli import main\nbuf = io.StringIO()\n"
+            "with contextlib.redirect_stdout(buf):\n"
+            f"    rc = main(['model', 'derive', {model!r}, '--json'])\n"
+            "print(buf.getvalue())\n"
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sympy', 'scipy'}))\n")
+    runs = [subprocess.run([sys.executable, "-c", code], env=env, check=True, text=True,
+                           capture_output=True) for _ in range(2)]  # cold, warm
+    (cold, cold_mods), (warm, warm_mods) = [r.stdout.rsplit("\n", 2)[:2] for r in runs]
+    assert warm_mods == "[]" and "sympy" in cold_mods, (cold_mods, warm_mods)
+    assert json.loads(warm) == json.loads(cold) and runs[1].stderr == ""
+    # x1' = -x1 + a tanh(x2(t - tau)), x2' = -x2 + b tanh(x1(t - tau)) at 0: tanh' = 1
+    assert json.loads(warm)["jacobians"]["tau"] == [["0", "a"], ["b", "0"]]
+
+
+def test_usage_errors_come_before_loading(tmp_path):
+    """A missing --free is reported without reading the model (here: no such file)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "DDECONT_CACHE_DIR": str(tmp_path / "c")}
+    code = ("import sys\nfrom ddecont.cli import main\n"
+            "try:\n    rc = main(sys.argv[1:])\nexcept SystemExit as exc:\n    rc = exc.code\n"
+            "print(rc, sorted({m.split('.')[0] for m in sys.modules} & {'sympy', 'scipy'}))\n")
+    for cmd in (["curve", "hopf"], ["points"]):
+        r = subprocess.run([sys.executable, "-c", code, *cmd, "--model", str(tmp_path / "none"),
+                            "--json"], env=env, text=True, capture_output=True)
+        assert "--free P1 P2 is required" in r.stderr and r.stderr.count("\n") == 1, r.stderr
+        assert r.stdout == "2 []\n", r.stdout
