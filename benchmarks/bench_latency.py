@@ -18,7 +18,12 @@ similar load only).
 (:mod:`ddecont.models.derivation_cache`); ``model-cold`` runs the two-delay model with
 ``DDECONT_NO_CACHE=1`` (the whole symbolic derivation, every time) for comparison.  There
 is no "wanted" figure for them in issue 13 beyond "faster than the reference tool"; the
-column shows the swarm's single-point aim.
+column shows the swarm's single-point aim.  The other model rows are the whole-command
+analyses of issue 13's "answers in a fraction of a second" on model files, warm: ``derive``,
+``equilibria`` (Hutchinson, tau in [0.5, 3]), Hopf curves and their special points
+(``points``) on the two-delay box [-4, 4]^2, a Hopf normal form, and periodic orbits (20
+steps); they have no "wanted" figure (shown as ``-``).  ``model-usage-error`` is ``curve hopf
+--model FILE`` without ``--free``: it must fail (exit 2) before loading anything.
 
 Byte-code: ``PYTHONDONTWRITEBYTECODE`` is removed from the commands' environment (so the
 warm-up run writes ``__pycache__`` as an installed package has it) unless
@@ -50,12 +55,26 @@ COMMANDS = {
     "model-two-delays": ["stability", "--model", "{models}/two_delays.toml", "--json"],
     "model-meanfield": ["stability", "--model", "{models}/swarm_meanfield.toml", "--json"],
     "model-cold": ["stability", "--model", "{models}/two_delays.toml", "--json"],
+    "model-derive": ["model", "derive", "{models}/two_delays.toml", "--json"],
+    "model-equilibria": ["model", "equilibria", "{models}/hutchinson.toml", "--free", "tau",
+                         "--range", "tau", "0.5", "3", "--json"],
+    "model-hopf-curves": ["curve", "hopf", "--model", "{models}/two_delays.toml", "--free", "a",
+                          "b", "--range", "a", "-4", "4", "--range", "b", "-4", "4", "--json"],
+    "model-points": ["points", "--model", "{models}/two_delays.toml", "--free", "a", "b",
+                     "--range", "a", "-4", "4", "--range", "b", "-4", "4", "--json"],
+    "model-normal-form": ["model", "normal-form", "{models}/hutchinson.toml", "--free", "tau",
+                          "--omega", "1", "--json"],
+    "model-orbits": ["model", "orbits", "{models}/hutchinson.toml", "--free", "tau", "--range",
+                     "tau", "1.4", "2.2", "--max-steps", "20", "--json"],
+    "model-usage-error": ["curve", "hopf", "--model", "{models}/two_delays.toml", "--json"],
 }
 WANTED = {"version": 0.15, "help": 0.15, "ring": 0.3, "rotating": 0.3, "diagram": 5.0,
           "model-hutchinson": 0.3, "model-two-delays": 0.3, "model-meanfield": 0.3,
           "model-cold": 0.3}
 #: Extra environment of a command.
 ENV = {"model-cold": {"DDECONT_NO_CACHE": "1"}}
+#: Exit status a command is expected to end with (a usage error exits 2), if not 0.
+EXIT = {"model-usage-error": 2}
 MODELS = os.path.join(ROOT, "examples", "models")
 
 
@@ -73,9 +92,9 @@ def _entries(which):
     return out
 
 
-def _time(cmd, env):
+def _time(cmd, env, expect=0):
     """``(wall seconds, CPU seconds)`` of one run (CPU: user + system of the child, which a
-    loaded machine inflates much less than the wall time)."""
+    loaded machine inflates much less than the wall time); ``expect``: its exit status."""
     c0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     r = subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
@@ -83,7 +102,7 @@ def _time(cmd, env):
     dt = time.perf_counter() - t0
     c1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (c1.ru_utime - c0.ru_utime) + (c1.ru_stime - c0.ru_stime)
-    if r.returncode != 0:
+    if r.returncode != expect:
         raise SystemExit(f"{' '.join(cmd)} failed ({r.returncode}): {r.stderr.strip()[-300:]}")
     return dt, cpu
 
@@ -115,12 +134,14 @@ def main(argv=None) -> int:
                 cmd = entry + [a.replace("{tmp}", os.path.join(tmp, "diagram")).replace(
                     "{models}", MODELS) for a in COMMANDS[name]]
                 cenv = dict(env, **ENV.get(name, {}))
-                _time(cmd, cenv)  # warm-up (derivation cache, page cache)
-                runs = [_time(cmd, cenv) for _ in range(args.repeats)]
+                rc = EXIT.get(name, 0)
+                _time(cmd, cenv, rc)  # warm-up (derivation cache, page cache)
+                runs = [_time(cmd, cenv, rc) for _ in range(args.repeats)]
                 shown = f"{label} {' '.join(COMMANDS[name])}".replace("{tmp}", "TMP").replace(
                     "{models}/", "").replace("stability --model", "stability -m")
                 shown += " (no cache)" if name in ENV else ""
-                print(f"{shown[:58]:<58} {_row(runs, '< %g' % WANTED[name])}", flush=True)
+                wanted = '< %g' % WANTED[name] if name in WANTED else '-'
+                print(f"{shown[:58]:<58} {_row(runs, wanted)}", flush=True)
     print(f"load after: {_load()}")
     return 0
 

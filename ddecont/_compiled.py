@@ -18,7 +18,8 @@ with :mod:`ast` and accepted only if every node is on a whitelist:
   argument, for callers whose arguments are always floats, complex numbers
   or arrays: then no exponent can make Python compute a huge integer),
   or a call ``f(<expr>, ...)`` of a function in :data:`FUNCTIONS` (bound here
-  to numpy) with positional arguments only.
+  to numpy) with positional arguments only; with ``lists`` the returned value
+  may be a (nested) list of such expressions.
 
 No attribute access, subscript, string, comprehension, lambda or other
 statement can appear, so ``__import__('os')`` or ``().__class__`` is refused
@@ -94,6 +95,18 @@ def _depends_on(node, tainted) -> bool:
     return any(isinstance(n, ast.Name) and n.id in tainted for n in ast.walk(node))
 
 
+def _list_leaves(node) -> list:
+    """The expressions of a (nested) list display ``[[a, b], [], c]``, or ``[node]``."""
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, ast.List) and isinstance(n.ctx, ast.Load):
+            stack.extend(n.elts)
+        else:
+            out.append(n)
+    return out
+
+
 def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) -> None:
     stack = [node]
     while stack:
@@ -129,7 +142,8 @@ def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) 
             raise GeneratedCodeError(f"{where}: {type(n).__name__} not allowed")
 
 
-def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
+def _check_function(fn, nargs: int, argument_exponents: bool = False,
+                    lists: bool = False) -> None:
     where = f"function {fn.name!r}"
     a = fn.args
     if (fn.decorator_list or fn.returns is not None or a.vararg or a.kwarg or a.kwonlyargs
@@ -159,7 +173,9 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False) -> None:
             tainted.add(tgt)
         else:
             tainted.discard(tgt)
-    _check_expr(body[-1].value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
+    value = body[-1].value
+    for leaf in (_list_leaves(value) if lists else [value]):
+        _check_expr(leaf, frozenset(names), FUNCTIONS, where, frozenset(tainted))
 
 
 class LazyFunction:
@@ -185,7 +201,8 @@ _DEF_NAME = re.compile(r"def ([A-Za-z_][A-Za-z0-9_]*)\(")
 
 
 def load_numpy_functions(source: str, expected: Mapping[str, int], *,
-                         argument_exponents: bool = False, lazy=()) -> dict[str, Callable]:
+                         argument_exponents: bool = False, lazy=(),
+                         lists: bool = False) -> dict[str, Callable]:
     """Validate generated numpy ``source`` and return its functions.
 
     Parameters
@@ -202,6 +219,10 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
         Names returned as :class:`LazyFunction` (validated and compiled on
         first :meth:`~LazyFunction.load`): the module is cut at its top-level
         ``def`` lines, and each piece is checked on its own when loaded.
+    lists : bool
+        Accept a returned value that is a (nested) list of expressions
+        (``return [[a, b], [], [c]]``, as :func:`sympy.lambdify` prints a list);
+        not with ``lazy``.
 
     Raises
     ------
@@ -209,6 +230,8 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
         If the source is not of the accepted form (nothing is executed then).
     """
     lazy = set(lazy) & set(expected)
+    if lazy and lists:
+        raise ValueError("lists and lazy do not combine")
     if lazy:
         if not isinstance(source, str) or len(source) > MAX_SOURCE:
             raise GeneratedCodeError("generated code is not a string of acceptable size")
@@ -234,7 +257,7 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
                 raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
             if node.name not in expected or node.name in seen:
                 raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
-            _check_function(node, expected[node.name], argument_exponents)
+            _check_function(node, expected[node.name], argument_exponents, lists)
             seen[node.name] = node
         missing = set(expected) - set(seen)
         if missing:

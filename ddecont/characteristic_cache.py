@@ -231,6 +231,11 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         return self._symbolic.neutral_roots
 
     @property
+    def delay_labels(self) -> tuple:
+        """The distinct non-zero delays as text (``str`` of :attr:`delays`), from the record."""
+        return tuple(self._record["delays"])
+
+    @property
     def neutral_root_labels(self) -> list[str]:
         return [n["value"] for n in self._record["neutral"]]
 

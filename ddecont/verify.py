@@ -23,7 +23,6 @@ from __future__ import annotations
 from typing import Callable, Sequence
 
 import mpmath
-import sympy as sp
 
 from .characteristic import derived_function, merge_params
 
@@ -136,6 +135,8 @@ def _mp_derivative(cf, j):
     """``d^j f / dlam^j`` lambdified to mpmath, built once per ``cf`` and ``j``
     (:func:`ddecont.characteristic.derived_function`, the one derived-function cache)."""
     def build():
+        import sympy as sp  # only here: a warm float-only caller of this module needs none
+
         by_name = {s.name: s for s in cf.expr.free_symbols}
         syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
         return sp.lambdify((cf.lam, *syms), sp.diff(cf.expr, cf.lam, j), modules="mpmath")

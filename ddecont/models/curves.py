@@ -103,6 +103,8 @@ def _exact_hopf_line(S, kind, free, other, value, lo, hi):
     """
     if kind != "hopf" or S.eq_block is not None:
         return None
+    if len(getattr(S.cf, "delay_labels", ())) > 1:  # a cached function's record: no sympy
+        return None
     from ..roots.one_delay import characteristic_hopf_points, split_symbolic
     try:
         if split_symbolic(S.cf).tau.name != free:

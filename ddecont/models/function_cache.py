@@ -46,7 +46,8 @@ def entry_key(model, builder_file: str) -> str | None:
 
 def cached_functions(model, name: str, builder_file: str,
                      build: Callable[[], tuple[dict, dict]],
-                     expected: Callable[[dict], dict]) -> tuple[dict, dict]:
+                     expected: Callable[[dict], dict], *, cse: bool = False,
+                     lists: bool = False) -> tuple[dict, dict]:
     """``(meta, {function name: callable})`` of entry ``name`` of ``model``.
 
     Parameters
@@ -57,6 +58,10 @@ def cached_functions(model, name: str, builder_file: str,
     expected : callable
         ``expected(meta)``: ``{function name: number of arguments}``; raises
         :class:`GeneratedCodeError` if ``meta`` is malformed (it is read from disk).
+    cse, lists : bool
+        Print with common-subexpression elimination (as ``lambdify(..., cse=True)``),
+        and let a function return a (nested) list of expressions (an expression of
+        the table may then be a nested list, as ``lambdify`` takes it).
     """
     key = entry_key(model, builder_file)
     rec = None if key is None else _cache.load(name, key)
@@ -66,7 +71,7 @@ def cached_functions(model, name: str, builder_file: str,
                     and rec["kind"] == name and isinstance(rec["meta"], dict)):
                 raise GeneratedCodeError("malformed record")
             fns = load_numpy_functions(rec["code"], expected(rec["meta"]),
-                                       argument_exponents=True)
+                                       argument_exponents=True, lists=lists)
             return rec["meta"], fns
         except GeneratedCodeError as exc:
             _cache.discard(name, key, str(exc))
@@ -74,14 +79,16 @@ def cached_functions(model, name: str, builder_file: str,
     from ..symbolic.codegen import numpy_source
 
     rec = {"kind": name, "meta": meta,
-           "code": numpy_source({n: (args, e, False) for n, (args, e) in table.items()})}
+           "code": numpy_source({n: (args, e, cse) for n, (args, e) in table.items()})}
     try:
         # every caller passes floats or float arrays: parameter exponents are safe
-        fns = load_numpy_functions(rec["code"], expected(meta), argument_exponents=True)
+        fns = load_numpy_functions(rec["code"], expected(meta), argument_exponents=True,
+                                   lists=lists)
     except GeneratedCodeError:
         import sympy as sp
 
-        return meta, {n: sp.lambdify(tuple(args), e, "numpy") for n, (args, e) in table.items()}
+        return meta, {n: sp.lambdify(tuple(args), e, "numpy", cse=cse)
+                      for n, (args, e) in table.items()}
     if key is not None:
         _cache.store(name, key, rec)
     return meta, fns

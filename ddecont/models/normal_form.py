@@ -46,7 +46,7 @@ def _params(model, params, mp):
     for k, v in params.items():
         fl[k] = check_finite(k, float(mpmath.mpmathify(v)) if isinstance(v, str) else v)
     tay = taylor(model)
-    for d, val in zip(model.delays, tay.delay_values(fl)):
+    for d, val in zip(model.delay_labels, tay.delay_values(fl)):  # labels: no parsing
         if not val > 0:
             raise ModelError(f"delay {d} must be positive, got {val}")
     if not mp:

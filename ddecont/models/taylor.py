@@ -9,7 +9,10 @@ once per model (cached on it):
   ``d^3 F_i / dy_a dy_b dy_c`` (``a <= b <= c``, nonzero entries only);
 * ``dF/dp``, ``dJ/dp`` and ``d tau_k / dp`` for every parameter ``p``;
 
-lambdified for numpy and for mpmath.  :meth:`ModelTaylor.at` evaluates them at
+lambdified for numpy and for mpmath.  For a model file the numpy functions are cached with
+it (:mod:`ddecont.models.function_cache`, entry ``model/taylor``, printed as lambdify prints
+them, with CSE): warm, nothing is differentiated until an mpmath evaluation asks for the
+symbolic derivatives.  :meth:`ModelTaylor.at` evaluates them at
 an equilibrium and returns the plain matrices and multilinear forms the
 model-free :func:`ddecont.bifurcation.normal_form.hopf_normal_form` needs.
 """
@@ -20,7 +23,6 @@ import itertools
 
 import mpmath
 import numpy as np
-import sympy as sp
 
 from ..verify import mp_newton
 from .parse import ModelError
@@ -54,47 +56,49 @@ class ModelTaylor:
     """Symbolic derivatives of a model's right-hand side, lambdified (see module doc)."""
 
     def __init__(self, model):
+        from .function_cache import cached_functions
+
         self.model = model
-        cur, delayed, rhs = model.state_symbols()
-        self.n, self.m = len(cur), len(model.delays)
-        ys = list(cur) + [s for d in model.delays for s in delayed[d]]
-        self.N = len(ys)
-        ps = [sp.Symbol(p) for p in model.parameters]
-        F = [sp.sympify(e) for e in rhs]
-        J = [[sp.diff(f, y) for y in ys] for f in F]
-        idx2, val2, idx3, val3 = [], [], [], []
-        for i, f in enumerate(F):
-            for a in range(self.N):
-                fa = J[i][a]
-                if fa.is_number:
-                    continue
-                for b in range(a, self.N):
-                    fab = sp.diff(fa, ys[b])
-                    if fab == 0:
-                        continue
-                    idx2.append((i, a, b))
-                    val2.append(fab)
-                    for c in range(b, self.N):
-                        fabc = sp.diff(fab, ys[c])
-                        if fabc != 0:
-                            idx3.append((i, a, b, c))
-                            val3.append(fabc)
-        Fp = [[sp.diff(f, p) for p in ps] for f in F]
-        Jp = [[[sp.diff(J[i][a], p) for p in ps] for a in range(self.N)] for i in range(self.n)]
-        taus = list(model.delays)
-        dtaus = [[sp.diff(t, p) for p in ps] for t in taus]
-        self.idx2, self.idx3 = idx2, idx3
-        args = ys + ps
-        self._args, self._exprs = args, [F, J, val2, val3, Fp, Jp, taus, dtaus]
-        self._np = sp.lambdify(args, self._exprs, "numpy", cse=True)
-        self._F_np = sp.lambdify(args, F, "numpy", cse=True)
-        self._mp_fns = None     # mpmath versions, built on first use
-        self._taus = sp.lambdify(ps, taus, "math")
         self.parameters = tuple(model.parameters)
+        self._sym = None        # the symbolic derivatives, built when first needed
+        meta, fns = cached_functions(model, "model/taylor", __file__, self._table,
+                                     lambda meta: _expected(meta, model), cse=True, lists=True)
+        self.n, self.m, self.N = meta["n"], meta["m"], meta["N"]
+        self.idx2 = [tuple(i) for i in meta["idx2"]]
+        self.idx3 = [tuple(i) for i in meta["idx3"]]
+        self._np, self._F_np = fns["all"], fns["F"]
+        self._mp_fns = None     # mpmath versions, built on first use
+        # the delays in floats: the generated code where it prints as lambdify(..., "math")
+        # would (no function call), else lambdified with "math" when first needed
+        self._taus = fns["taus"] if meta["plain_delays"] else None
+
+    def _symbolic(self):
+        """``(args, exprs, idx2, idx3, taus, ps)``: the derivatives in sympy (the cold path;
+        a warm model builds them only for mpmath evaluation)."""
+        if self._sym is None:
+            self._sym = _derivatives(self.model)
+        return self._sym
+
+    def _table(self):
+        args, exprs, idx2, idx3, taus, ps = self._symbolic()
+        import sympy as sp
+
+        plain = all(not d.atoms(sp.Function) and not any(
+            isinstance(q, sp.Pow) and not q.exp.is_Integer for q in sp.preorder_traversal(d))
+            for d in taus)
+        meta = {"n": len(self.model.variables), "m": len(taus), "N": len(args) - len(ps),
+                "idx2": [list(i) for i in idx2], "idx3": [list(i) for i in idx3],
+                "plain_delays": bool(plain)}
+        return meta, {"all": (args, exprs), "F": (args, exprs[0]), "taus": (ps, list(taus))}
 
     # ------------------------------------------------------------ evaluation
     def delay_values(self, params) -> list:
         """Float values of the delays (``nan`` where undefined)."""
+        if self._taus is None:
+            import sympy as sp
+
+            _, _, _, _, taus, ps = self._symbolic()
+            self._taus = sp.lambdify(ps, taus, "math")
         try:
             return [float(v) for v in self._taus(*[params[p] for p in self.parameters])]
         except (ValueError, ZeroDivisionError, OverflowError, TypeError):
@@ -102,8 +106,11 @@ class ModelTaylor:
 
     def _mp(self):
         if self._mp_fns is None:
-            self._mp_fns = (sp.lambdify(self._args, self._exprs, "mpmath", cse=True),
-                            sp.lambdify(self._args, self._exprs[0], "mpmath", cse=True))
+            import sympy as sp
+
+            args, exprs = self._symbolic()[:2]
+            self._mp_fns = (sp.lambdify(args, exprs, "mpmath", cse=True),
+                            sp.lambdify(args, exprs[0], "mpmath", cse=True))
         return self._mp_fns
 
     def _values(self, x, params, mp):
@@ -183,6 +190,64 @@ class ModelTaylor:
             dA[p] = [total[:, k * n:(k + 1) * n] for k in range(m + 1)]
             dtau[p] = [conv(dtaus[k][j]) for k in range(m)]
         return dA, dtau
+
+
+def _derivatives(model):
+    """``(args, exprs, idx2, idx3, taus, ps)`` of the module doc, in sympy: ``args`` the
+    stacked states then the parameters, ``exprs = [F, J, T2 values, T3 values, dF/dp,
+    dJ/dp, taus, dtaus/dp]``, ``idx2``/``idx3`` the index tuples of the nonzero second and
+    third derivatives (``a <= b <= c``)."""
+    import sympy as sp
+
+    cur, delayed, rhs = model.state_symbols()
+    ys = list(cur) + [s for d in model.delays for s in delayed[d]]
+    N, n = len(ys), len(cur)
+    ps = [sp.Symbol(p) for p in model.parameters]
+    F = [sp.sympify(e) for e in rhs]
+    J = [[sp.diff(f, y) for y in ys] for f in F]
+    idx2, val2, idx3, val3 = [], [], [], []
+    for i, f in enumerate(F):
+        for a in range(N):
+            fa = J[i][a]
+            if fa.is_number:
+                continue
+            for b in range(a, N):
+                fab = sp.diff(fa, ys[b])
+                if fab == 0:
+                    continue
+                idx2.append((i, a, b))
+                val2.append(fab)
+                for c in range(b, N):
+                    fabc = sp.diff(fab, ys[c])
+                    if fabc != 0:
+                        idx3.append((i, a, b, c))
+                        val3.append(fabc)
+    Fp = [[sp.diff(f, p) for p in ps] for f in F]
+    Jp = [[[sp.diff(J[i][a], p) for p in ps] for a in range(N)] for i in range(n)]
+    taus = list(model.delays)
+    dtaus = [[sp.diff(t, p) for p in ps] for t in taus]
+    return ys + ps, [F, J, val2, val3, Fp, Jp, taus, dtaus], idx2, idx3, taus, ps
+
+
+def _expected(meta: dict, model) -> dict:
+    """``{function: number of arguments}`` of a Taylor entry; ``meta`` checked (read from
+    disk): sizes of this model, index tuples in range and ordered ``a <= b (<= c)``."""
+    from .function_cache import need
+
+    need(isinstance(meta, dict) and set(meta) == {"n", "m", "N", "idx2", "idx3",
+                                                  "plain_delays"}, "meta")
+    n, m, N = meta["n"], meta["m"], meta["N"]
+    need(type(n) is int and type(m) is int and type(N) is int and n == len(model.variables)
+         and 0 <= m <= 1000 and N == n * (m + 1) and isinstance(meta["plain_delays"], bool),
+         "sizes")
+    for key, k in (("idx2", 3), ("idx3", 4)):
+        idx = meta[key]
+        need(isinstance(idx, list) and len(idx) <= n * N ** (k - 1) and all(
+            isinstance(t, list) and len(t) == k and all(type(v) is int for v in t)
+            and 0 <= t[0] < n and all(0 <= v < N for v in t[1:])
+            and list(t[1:]) == sorted(t[1:]) for t in idx), key)
+    p = len(model.parameters)
+    return {"all": N + p, "F": N + p, "taus": p}
 
 
 def taylor(model) -> ModelTaylor:

@@ -96,7 +96,7 @@ class VectorField:
     def parameter_vector(self, values: dict) -> np.ndarray:
         """The parameter vector from ``{name: value}``: defaults filled, names, finiteness and
         positive delays checked (:func:`ddecont.models.derivation.parameter_values`)."""
-        from .derivation import parameter_values
+        from .linearization import parameter_values
         out = parameter_values(self.model, values)
         return np.array([out[q] for q in self.parameters], dtype=float)
 
