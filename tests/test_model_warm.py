@@ -267,3 +267,113 @@ def test_usage_errors_come_before_loading(tmp_path):
                             "--json"], env=env, text=True, capture_output=True)
         assert "--free P1 P2 is required" in r.stderr and r.stderr.count("\n") == 1, r.stderr
         assert r.stdout == "2 []\n", r.stdout
+
+
+# ---------------------------------------------------------------- Taylor derivatives
+TAYLOR = "model/taylor"
+
+
+def _taylor_values(model):
+    from ddecont.models.taylor import taylor
+
+    tay = taylor(model)
+    params = {"r": 1.3, "K": 2.0, "tau": 0.7}
+    pt = tay.at(params, {"x": 2.0})
+    return [*pt.A, pt.taus, pt._T2, pt._T3, *(a for p in ("r", "K", "tau") for a in pt.dA[p]),
+            tay.residual([1.5], params, False), tay.delay_values(params)]
+
+
+VALUES[TAYLOR] = _taylor_values
+
+
+def test_taylor_warm_equals_cold_and_closed_form(cache):
+    """Hutchinson at x* = K: A_0 = r (1 - x/K) = 0, A_1 = -r x/K = -r, F_xy = -r/K (x: the
+    current state, y: the delayed one), no third derivative; F(1.5) = r 1.5 (1 - 1.5/K)."""
+    cold = _taylor_values(DDEModel.from_toml(HUT))
+    warm = _taylor_values(DDEModel.from_toml(HUT))
+    assert _same(cold, warm)
+    r, K = 1.3, 2.0
+    A0, A1, taus, T2, T3 = warm[:5]
+    assert A0.tolist() == [[0.0]] and A1.tolist() == [[-r]] and taus == [0.7]
+    assert np.allclose(T2[0], [[0, -r / K], [-r / K, 0]], rtol=1e-15) and not T3.any()
+    assert np.isclose(warm[-2][0], r * 1.5 * (1 - 1.5 / K)) and warm[-1] == [0.7]
+
+
+@pytest.mark.parametrize("case", list(_cases("m")) + ["meta"])
+def test_hostile_taylor_entry(cache, tmp_path, capsys, case):
+    marker = tmp_path / "MARKER"
+    cold = _taylor_values(DDEModel.from_toml(HUT))
+    path = _entry(cache, TAYLOR)
+    if case == "truncated":
+        path.write_text(path.read_text()[:100])
+    elif case == "meta":
+        rewrite_entry(path, lambda p: p["meta"].__setitem__("idx2", [[0, 1, 0]]), True)
+    else:
+        mutate, rehash = _cases(marker)[case]
+        rewrite_entry(path, mutate, rehash)
+    capsys.readouterr()
+    again = _taylor_values(DDEModel.from_toml(HUT))
+    err = capsys.readouterr().err
+    assert not marker.exists() and _same(cold, again)
+    assert err.count("\n") == 1 and "re-deriving" in err, err
+    _taylor_values(DDEModel.from_toml(HUT))
+    assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("src, ok", [
+    ("def f(x, p):\n    x0 = x*p\n    return [[x0, 0], [], [(1/2)*x**2]]\n", True),
+    ("def f(x, p):\n    return [x.__class__]\n", False),
+    ("def f(x, p):\n    return [[x], (x,)]\n", False),
+    ("def f(x, p):\n    return exp([x])\n", False),          # a list only as the value
+    ("def f(x, p):\n    y = [x]\n    return y\n", False),
+    ("def f(x, p):\n    return [__import__('os')]\n", False),
+    ("def f(x, p):\n    return [*x]\n", False),
+])
+def test_list_returns_whitelist(src, ok):
+    from ddecont._compiled import GeneratedCodeError, load_numpy_functions
+
+    if ok:
+        f = load_numpy_functions(src, {"f": 2}, lists=True)["f"]
+        assert f(2.0, 3.0) == [[6.0, 0], [], [2.0]]
+        with pytest.raises(GeneratedCodeError):
+            load_numpy_functions(src, {"f": 2})  # lists only where asked for
+    else:
+        with pytest.raises(GeneratedCodeError):
+            load_numpy_functions(src, {"f": 2}, lists=True)
+
+
+def _warm_run(tmp_path, argv):
+    """``(cold stdout, warm stdout, warm modules)`` of ``argv`` run twice in fresh processes."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "DDECONT_CACHE_DIR": str(tmp_path / "c")}
+    env.pop("DDECONT_NO_CACHE", None)
+    code = ("import sys, contextlib, io\nfrom ddecont.cli import main\nbuf = io.StringIO()\n"
+            "with contextlib.redirect_stdout(buf):\n"
+            f"    rc = main({argv!r})\n"
+            "print(buf.getvalue())\n"
+            "print(sorted({m.split('.')[0] for m in sys.modules} & {'sympy', 'scipy'}))\n")
+    runs = [subprocess.run([sys.executable, "-c", code], env=env, check=True, text=True,
+                           capture_output=True) for _ in range(2)]
+    (cold, _), (warm, mods) = [r.stdout.rsplit("\n", 2)[:2] for r in runs]
+    return json.loads(cold), json.loads(warm), mods
+
+
+def test_warm_hopf_curves_import_no_sympy(tmp_path):
+    """x' = -a x(t - 1) - b x(t - 2) - c x^3: at a = 0 the Hopf point is b = omega = pi/4
+    (i w = -b e^{-2 i w})."""
+    cold, warm, mods = _warm_run(tmp_path, [
+        "curve", "hopf", "--model", str(MODELS / "two_delays.toml"), "--free", "a", "b",
+        "--range", "a", "0", "1", "--range", "b", "0", "1", "--isola-grid", "0", "--json",
+        "--quiet"])
+    assert mods == "['scipy']" and warm == cold  # scipy: brentq and root of the engine
+    p0 = min(warm["points"], key=lambda p: p["a"])
+    assert p0["a"] == 0 and abs(p0["b"] - np.pi / 4) < 1e-12 and abs(p0["omega"] - np.pi / 4) < 1e-12
+
+
+def test_warm_orbits_import_no_sympy(tmp_path):
+    """Hutchinson (r = 1): the orbits start at the Hopf point tau = pi/2 with period 2 pi."""
+    cold, warm, mods = _warm_run(tmp_path, [
+        "model", "orbits", str(HUT), "--free", "tau", "--range", "tau", "1.5", "1.7",
+        "--max-steps", "3", "--json"])
+    assert mods == "['scipy']" and warm == cold
+    first = warm["points"][0]
+    assert abs(first["tau"] - np.pi / 2) < 1e-3 and abs(first["period"] - 2 * np.pi) < 1e-2
