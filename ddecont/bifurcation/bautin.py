@@ -25,7 +25,6 @@ from typing import Callable, Sequence
 
 import mpmath
 import numpy as np
-from scipy.optimize import brentq
 
 from .._result import JsonResult
 from ..verify import mp_fd_jacobian, mp_newton
@@ -117,6 +116,8 @@ def locate_generalized_hopf(h: Callable, l1: Callable, x_a: Sequence[float],
     la, lb = l1_at(0.0), l1_at(1.0)
     if not la * lb < 0:
         raise NormalFormError(f"l1 does not change sign between the points ({la:.6g}, {lb:.6g})")
+    from scipy.optimize import brentq
+
     s = brentq(l1_at, 0.0, 1.0, xtol=1e-13, rtol=1e-13)
     x0 = _project(hf, xa + s * d, d)
 

@@ -26,7 +26,6 @@ from __future__ import annotations
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .._validation import check_finite
 from ..errors import ContinuationError
@@ -102,6 +101,8 @@ def _sign_zeros(fn, grid, values=None, valid=None, xtol=None, rtol=BRENT_RTOL) -
     grid = np.asarray(grid, dtype=float)
     if values is None:
         values = [float(fn(float(c))) for c in grid]
+    from scipy.optimize import brentq  # here: importing the engine costs no scipy.optimize
+
     out = []
     for i, j in sign_change_brackets(values, valid):
         a, b = float(grid[i]), float(grid[j])

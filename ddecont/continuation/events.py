@@ -18,7 +18,6 @@ from __future__ import annotations
 from typing import Callable, NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
 
 from .corrector import bordered_newton
 from .linalg import SingularJacobian, tangent_vector
@@ -140,6 +139,8 @@ def locate_on_step(F, jac, fn: Callable[[np.ndarray, np.ndarray], float], x0, t0
             out = (res.x, t, fn(res.x, t), res.residual, res.iterations)
         cache[s] = out
         return out
+
+    from scipy.optimize import brentq  # here: importing the engine costs no scipy.optimize
 
     try:
         s = brentq(lambda s: point(s)[2], 0.0, h, xtol=params.event_tol, rtol=4 * np.finfo(float).eps,
