@@ -43,6 +43,7 @@ from typing import Callable, Mapping
 import numpy as np
 
 __all__ = ["GeneratedCodeError", "FUNCTIONS", "CONSTANTS", "load_numpy_functions",
+           "load_mpmath_functions", "MP_FUNCTION_NAMES",
            "check_expression_text"]
 
 #: Functions generated code may call, and the numpy function each name is bound to.
@@ -81,6 +82,15 @@ def _check_exponent(node, where: str) -> None:
         if isinstance(n, ast.UnaryOp) and isinstance(n.op, _UNOPS):
             v = value(n.operand)
             return -v if isinstance(n.op, ast.USub) else v
+        if isinstance(n, ast.Call) and isinstance(n.func, ast.Name) and n.func.id == "mpf":
+            _check_mpf(n, where)  # mpmath code: mpf(k) or mpf((sign, man, exp, bits))
+            a = n.args[0]
+            if _int_constant(a) is not None:
+                return _int_constant(a)
+            sign, man, exp, _ = (_int_constant(e) for e in a.elts)
+            if man.bit_length() + exp > 12:
+                raise GeneratedCodeError(f"{where}: exponent larger than {MAX_EXPONENT}")
+            return (-1) ** sign * man * 2.0 ** exp if exp > -1100 else 0.0
         if isinstance(n, ast.BinOp) and isinstance(n.op, ast.Div):
             num, den = value(n.left), value(n.right)
             if den == 0:
@@ -132,6 +142,9 @@ def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) 
             if not isinstance(n.op, _UNOPS):
                 raise GeneratedCodeError(f"{where}: operator {type(n.op).__name__} not allowed")
             stack.append(n.operand)
+        elif isinstance(n, ast.Call) and "mpf" in funcs and isinstance(n.func, ast.Name) \
+                and n.func.id == "mpf":
+            _check_mpf(n, where)  # a number: nothing below it to check
         elif isinstance(n, ast.Call):
             if not isinstance(n.func, ast.Name) or n.func.id not in funcs or n.keywords:
                 raise GeneratedCodeError(f"{where}: call {ast.dump(n.func)[:60]} not allowed")
@@ -142,9 +155,35 @@ def _check_expr(node, names: frozenset, funcs, where: str, tainted=frozenset()) 
             raise GeneratedCodeError(f"{where}: {type(n).__name__} not allowed")
 
 
+def _int_constant(n):
+    """The int of ``5`` or ``-5`` (a constant), else ``None``."""
+    if isinstance(n, ast.UnaryOp) and isinstance(n.op, ast.USub):
+        v = _int_constant(n.operand)
+        return None if v is None else -v
+    return n.value if isinstance(n, ast.Constant) and type(n.value) is int else None
+
+
+def _check_mpf(n, where: str) -> None:
+    """``mpf(k)`` (an int) or ``mpf((sign, mantissa, exponent, bits))`` as sympy's mpmath
+    printer writes a number: a well-formed raw mpmath value of bounded size."""
+    if n.keywords or len(n.args) != 1:
+        raise GeneratedCodeError(f"{where}: malformed mpf(...)")
+    a = n.args[0]
+    if _int_constant(a) is not None:
+        return
+    if isinstance(a, ast.Tuple) and len(a.elts) == 4:
+        sign, man, exp, bc = (_int_constant(e) for e in a.elts)
+        if (sign in (0, 1) and man is not None and man > 0 and bc == man.bit_length()
+                and bc <= 100_000 and exp is not None and abs(exp) <= 10**6):
+            return
+    raise GeneratedCodeError(f"{where}: malformed mpf(...)")
+
+
 def _check_function(fn, nargs: int, argument_exponents: bool = False,
-                    lists: bool = False) -> None:
+                    lists: bool = False, funcs=None, consts=None) -> None:
     where = f"function {fn.name!r}"
+    funcs = FUNCTIONS if funcs is None else funcs
+    consts = CONSTANTS if consts is None else consts
     a = fn.args
     if (fn.decorator_list or fn.returns is not None or a.vararg or a.kwarg or a.kwonlyargs
             or a.defaults or a.kw_defaults or getattr(a, "posonlyargs", []) or
@@ -153,9 +192,9 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False,
     args = [x.arg for x in a.args]
     if len(args) != nargs or any(x.annotation is not None for x in a.args):
         raise GeneratedCodeError(f"{where}: expected {nargs} plain arguments, got {args}")
-    if len(set(args)) != len(args) or set(args) & (set(FUNCTIONS) | set(CONSTANTS)):
+    if len(set(args)) != len(args) or set(args) & (set(funcs) | set(consts)):
         raise GeneratedCodeError(f"{where}: bad argument names {args}")
-    names = set(args) | set(CONSTANTS)
+    names = set(args) | set(consts)
     tainted = set(args) if argument_exponents else set()  # values derived from an argument
     body = fn.body
     if not body or not isinstance(body[-1], ast.Return) or body[-1].value is None:
@@ -165,9 +204,9 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False,
                 and isinstance(st.targets[0], ast.Name)):
             raise GeneratedCodeError(f"{where}: only 'name = <expression>' statements allowed")
         tgt = st.targets[0].id
-        if tgt in FUNCTIONS or tgt in CONSTANTS or tgt.startswith("__"):
+        if tgt in funcs or tgt in consts or tgt.startswith("__"):
             raise GeneratedCodeError(f"{where}: assignment to {tgt!r} not allowed")
-        _check_expr(st.value, frozenset(names), FUNCTIONS, where, frozenset(tainted))
+        _check_expr(st.value, frozenset(names), funcs, where, frozenset(tainted))
         names.add(tgt)
         if tainted and _depends_on(st.value, tainted):
             tainted.add(tgt)
@@ -175,7 +214,7 @@ def _check_function(fn, nargs: int, argument_exponents: bool = False,
             tainted.discard(tgt)
     value = body[-1].value
     for leaf in (_list_leaves(value) if lists else [value]):
-        _check_expr(leaf, frozenset(names), FUNCTIONS, where, frozenset(tainted))
+        _check_expr(leaf, frozenset(names), funcs, where, frozenset(tainted))
 
 
 class LazyFunction:
@@ -202,7 +241,7 @@ _DEF_NAME = re.compile(r"def ([A-Za-z_][A-Za-z0-9_]*)\(")
 
 def load_numpy_functions(source: str, expected: Mapping[str, int], *,
                          argument_exponents: bool = False, lazy=(),
-                         lists: bool = False) -> dict[str, Callable]:
+                         lists: bool = False, _dialect=None) -> dict[str, Callable]:
     """Validate generated numpy ``source`` and return its functions.
 
     Parameters
@@ -257,7 +296,8 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
                 raise GeneratedCodeError(f"top-level {type(node).__name__} not allowed")
             if node.name not in expected or node.name in seen:
                 raise GeneratedCodeError(f"unexpected or repeated function {node.name!r}")
-            _check_function(node, expected[node.name], argument_exponents, lists)
+            _check_function(node, expected[node.name], argument_exponents, lists,
+                            *(_dialect or (None, None)))
             seen[node.name] = node
         missing = set(expected) - set(seen)
         if missing:
@@ -266,9 +306,37 @@ def load_numpy_functions(source: str, expected: Mapping[str, int], *,
         # the validated text itself is compiled (parsing is deterministic: the same tree),
         # which is faster than compiling the Python-level tree back
         code = compile(source, "<ddecont generated>", "exec", dont_inherit=True)
-    namespace = {"__builtins__": {}, **FUNCTIONS, **CONSTANTS}
+    funcs, consts = _dialect or (FUNCTIONS, CONSTANTS)
+    namespace = {"__builtins__": {}, **funcs, **consts}
     exec(code, namespace)  # validated above
     return {name: namespace[name] for name in expected}
+
+
+#: Function names of sympy's mpmath printer that generated mpmath code may call, and the
+#: mpmath name each is bound to (as :func:`sympy.lambdify` binds them; ``abs`` is Python's).
+MP_FUNCTION_NAMES = {**{n: n for n in (
+    "exp", "log", "sqrt", "sin", "cos", "tan", "sinh", "cosh", "tanh", "asin", "acos", "atan",
+    "atan2", "asinh", "acosh", "atanh", "re", "im", "sign", "log10", "expm1", "log1p",
+    "hypot", "fabs", "mpf")}, "conjugate": "conj"}
+
+
+def load_mpmath_functions(source: str, expected: Mapping[str, int], *,
+                          lists: bool = False) -> dict[str, Callable]:
+    """:func:`load_numpy_functions` for source printed by sympy's mpmath printer
+    (``lambdify(..., "mpmath")``): the names of :data:`MP_FUNCTION_NAMES` are bound to
+    mpmath, ``pi`` and ``e`` to mpmath's constants, and a number may be written
+    ``mpf(k)`` or ``mpf((sign, mantissa, exponent, bits))`` (checked: a bounded, well-formed
+    value).  Every argument must be an mpmath number (exponents may depend on them).
+    """
+    import builtins
+
+    import mpmath
+
+    funcs = {n: getattr(mpmath, m) for n, m in MP_FUNCTION_NAMES.items()}
+    funcs["abs"] = builtins.abs
+    consts = {"pi": mpmath.pi, "e": mpmath.e}
+    return load_numpy_functions(source, expected, argument_exponents=True, lists=lists,
+                                _dialect=(funcs, consts))
 
 
 @contextmanager

@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Callable
 
 from .. import _cache
-from .._compiled import GeneratedCodeError, load_numpy_functions
+from .._compiled import GeneratedCodeError, load_mpmath_functions, load_numpy_functions
 
 __all__ = ["entry_key", "cached_functions"]
 
@@ -47,7 +47,7 @@ def entry_key(model, builder_file: str) -> str | None:
 def cached_functions(model, name: str, builder_file: str,
                      build: Callable[[], tuple[dict, dict]],
                      expected: Callable[[dict], dict], *, cse: bool = False,
-                     lists: bool = False) -> tuple[dict, dict]:
+                     lists: bool = False, modules: str = "numpy") -> tuple[dict, dict]:
     """``(meta, {function name: callable})`` of entry ``name`` of ``model``.
 
     Parameters
@@ -62,7 +62,11 @@ def cached_functions(model, name: str, builder_file: str,
         Print with common-subexpression elimination (as ``lambdify(..., cse=True)``),
         and let a function return a (nested) list of expressions (an expression of
         the table may then be a nested list, as ``lambdify`` takes it).
+    modules : {"numpy", "mpmath"}
+        The printer and the functions of the code (mpmath: every argument an mpmath
+        number; :func:`ddecont._compiled.load_mpmath_functions`).
     """
+    load = _loader(modules, lists)
     key = entry_key(model, builder_file)
     rec = None if key is None else _cache.load(name, key)
     if rec is not None:
@@ -70,8 +74,7 @@ def cached_functions(model, name: str, builder_file: str,
             if not (isinstance(rec, dict) and set(rec) == {"kind", "meta", "code"}
                     and rec["kind"] == name and isinstance(rec["meta"], dict)):
                 raise GeneratedCodeError("malformed record")
-            fns = load_numpy_functions(rec["code"], expected(rec["meta"]),
-                                       argument_exponents=True, lists=lists)
+            fns = load(rec["code"], expected(rec["meta"]))
             return rec["meta"], fns
         except GeneratedCodeError as exc:
             _cache.discard(name, key, str(exc))
@@ -79,19 +82,26 @@ def cached_functions(model, name: str, builder_file: str,
     from ..symbolic.codegen import numpy_source
 
     rec = {"kind": name, "meta": meta,
-           "code": numpy_source({n: (args, e, cse) for n, (args, e) in table.items()})}
+           "code": numpy_source({n: (args, e, cse) for n, (args, e) in table.items()},
+                                modules)}
     try:
-        # every caller passes floats or float arrays: parameter exponents are safe
-        fns = load_numpy_functions(rec["code"], expected(meta), argument_exponents=True,
-                                   lists=lists)
+        fns = load(rec["code"], expected(meta))
     except GeneratedCodeError:
         import sympy as sp
 
-        return meta, {n: sp.lambdify(tuple(args), e, "numpy", cse=cse)
+        return meta, {n: sp.lambdify(tuple(args), e, modules, cse=cse)
                       for n, (args, e) in table.items()}
     if key is not None:
         _cache.store(name, key, rec)
     return meta, fns
+
+
+def _loader(modules: str, lists: bool):
+    if modules == "mpmath":
+        return lambda code, expected: load_mpmath_functions(code, expected, lists=lists)
+    # every caller passes floats or float arrays: parameter exponents are safe
+    return lambda code, expected: load_numpy_functions(code, expected, argument_exponents=True,
+                                                       lists=lists)
 
 
 def check_int_list(x, limit: int, what: str) -> list:

@@ -105,12 +105,22 @@ class ModelTaylor:
             return [float("nan")] * self.m
 
     def _mp(self):
+        """The mpmath versions of the two numpy functions (cached as mpmath source, entry
+        ``model/taylor-mp``; nothing symbolic runs warm)."""
         if self._mp_fns is None:
-            import sympy as sp
+            from .function_cache import cached_functions, need
 
-            args, exprs = self._symbolic()[:2]
-            self._mp_fns = (sp.lambdify(args, exprs, "mpmath", cse=True),
-                            sp.lambdify(args, exprs[0], "mpmath", cse=True))
+            def table():
+                args, exprs = self._symbolic()[:2]
+                return {}, {"all": (args, exprs), "F": (args, exprs[0])}
+
+            def expected(meta):
+                need(meta == {}, "meta")
+                return {"all": self.N + len(self.parameters), "F": self.N + len(self.parameters)}
+
+            _, fns = cached_functions(self.model, "model/taylor-mp", __file__, table, expected,
+                                      cse=True, lists=True, modules="mpmath")
+            self._mp_fns = (fns["all"], fns["F"])
         return self._mp_fns
 
     def _values(self, x, params, mp):

@@ -20,15 +20,20 @@ __all__ = ["numpy_source", "function_source"]
 _HEADER = re.compile(r"^def _lambdifygenerated\(")
 
 
-def function_source(name: str, args: Sequence[sp.Symbol], expr: sp.Expr, cse: bool = True) -> str:
-    """Source of ``def name(args): ... return expr`` (lambdify's numpy printing, CSE by default)."""
-    fn = sp.lambdify(tuple(args), expr, modules="numpy", cse=cse)
+def function_source(name: str, args: Sequence[sp.Symbol], expr: sp.Expr, cse: bool = True,
+                    modules: str = "numpy") -> str:
+    """Source of ``def name(args): ... return expr`` (lambdify's printing for ``modules``,
+    ``"numpy"`` or ``"mpmath"``; CSE by default)."""
+    fn = sp.lambdify(tuple(args), expr, modules=modules, cse=cse)
     src = inspect.getsource(fn)
     if not _HEADER.match(src):
         raise RuntimeError(f"unexpected lambdify output for {name}: {src[:60]!r}")
     return _HEADER.sub(f"def {name}(", src, count=1).rstrip() + "\n"
 
 
-def numpy_source(functions: Mapping[str, tuple]) -> str:
-    """One module of functions ``{name: (args, expr)}`` or ``{name: (args, expr, cse)}``."""
-    return "\n".join(function_source(n, *spec) for n, spec in functions.items())
+def numpy_source(functions: Mapping[str, tuple], modules: str = "numpy") -> str:
+    """One module of functions ``{name: (args, expr)}`` or ``{name: (args, expr, cse)}``
+    (``modules="mpmath"``: printed for mpmath, loaded by
+    :func:`ddecont._compiled.load_mpmath_functions`)."""
+    return "\n".join(function_source(n, *spec, modules=modules) if len(spec) == 3 else
+                     function_source(n, *spec, True, modules) for n, spec in functions.items())
