@@ -377,3 +377,115 @@ def test_warm_orbits_import_no_sympy(tmp_path):
     assert mods == "['scipy']" and warm == cold
     first = warm["points"][0]
     assert abs(first["tau"] - np.pi / 2) < 1e-3 and abs(first["period"] - 2 * np.pi) < 1e-2
+
+
+# ---------------------------------------------------------------- mpmath code
+TAYLOR_MP = "model/taylor-mp"
+
+
+def _taylor_mp_values(model):
+    import mpmath
+
+    from ddecont.models.taylor import taylor
+
+    tay = taylor(model)
+    with mpmath.workdps(40):
+        params = {"r": mpmath.mpf("1.3"), "K": mpmath.mpf(2), "tau": mpmath.mpf("0.7")}
+        pt = tay.at(params, {"x": mpmath.mpf(2)}, mp=True)
+        x = tay.refine_equilibrium([mpmath.mpf("1.9")], params)
+        return [pt.A[0][0, 0], pt.A[1][0, 0], pt._T2[0, 0, 1], x[0],
+                tay.residual([mpmath.mpf("1.5")], params, True)[0]]
+
+
+def test_mpmath_taylor_warm_equals_cold_and_closed_form(cache):
+    """In mpmath: A_1 = -r, F_xy = -r/K, Newton finds x* = K, F(1.5) = r 1.5 (1 - 1.5/K)."""
+    import mpmath
+
+    cold = _taylor_mp_values(DDEModel.from_toml(HUT))
+    warm = _taylor_mp_values(DDEModel.from_toml(HUT))
+    assert cold == warm
+    with mpmath.workdps(40):
+        r, K = mpmath.mpf("1.3"), mpmath.mpf(2)
+        assert warm[0] == 0 and warm[1] == -r and abs(warm[2] + r / K) < mpmath.mpf(10) ** -38
+        assert abs(warm[3] - K) < mpmath.mpf(10) ** -28
+        assert abs(warm[4] - r * mpmath.mpf("1.5") * (1 - mpmath.mpf("1.5") / K)) < 1e-38
+
+
+@pytest.mark.parametrize("case", list(_cases("m")))
+def test_hostile_mpmath_taylor_entry(cache, tmp_path, capsys, case):
+    marker = tmp_path / "MARKER"
+    cold = _taylor_mp_values(DDEModel.from_toml(HUT))
+    path = _entry(cache, TAYLOR_MP)
+    if case == "truncated":
+        path.write_text(path.read_text()[:100])
+    else:
+        mutate, rehash = _cases(marker)[case]
+        rewrite_entry(path, mutate, rehash)
+    capsys.readouterr()
+    again = _taylor_mp_values(DDEModel.from_toml(HUT))
+    err = capsys.readouterr().err
+    assert not marker.exists() and again == cold
+    assert err.count("\n") == 1 and "re-deriving" in err, err
+    _taylor_mp_values(DDEModel.from_toml(HUT))
+    assert capsys.readouterr().err == ""
+
+
+def test_mpmath_code_evaluates_as_lambdify():
+    """Every printed form (constants, raw mpf tuples, rationals, translated names, abs)
+    evaluates exactly as sympy's own mpmath lambdification."""
+    import inspect
+
+    import mpmath
+    import sympy as sp
+
+    from ddecont._compiled import load_mpmath_functions
+
+    x, y = sp.symbols("x y")
+    exprs = [sp.pi * x, sp.E * x, sp.Abs(x), sp.conjugate(x), sp.re(x), sp.im(x), sp.sign(x),
+             sp.asin(x / 9), sp.atan2(x, y), sp.log(x), sp.Float("1e-300") * x,
+             -sp.Float(2.5) * x, sp.Rational(-3, 7) * x, x ** sp.Rational(1, 3), sp.exp(-x),
+             1 / (1 + x ** 9.65), sp.sinh(x), sp.Integer(10) ** 40 * x, sp.I * x,
+             sp.tanh(x * y) ** 2]
+    f = sp.lambdify([x, y], exprs, "mpmath", cse=True)
+    g = load_mpmath_functions(inspect.getsource(f).replace("_lambdifygenerated", "g"),
+                              {"g": 2}, lists=True)["g"]
+    with mpmath.workdps(40):
+        a, b = mpmath.mpf("0.7"), mpmath.mpf("1.3")
+        assert f(a, b) == g(a, b)
+
+
+@pytest.mark.parametrize("src", [
+    "def g(x, y):\n    return mpf('1')\n",                 # a string
+    "def g(x, y):\n    return mpf((0, 5, -1, 7))\n",        # bits do not match the mantissa
+    "def g(x, y):\n    return mpf((2, 5, -1, 3))\n",        # sign not 0/1
+    "def g(x, y):\n    return mpf((0, 5, 10**9, 3))\n",     # not a plain int exponent
+    "def g(x, y):\n    return mpf((0, 5, 10000000, 3))\n",  # exponent out of range
+    "def g(x, y):\n    return mpf(x)\n",
+    "def g(x, y):\n    return mpf(1, 2)\n",
+    "def g(x, y):\n    return conj.__globals__\n",
+    "def g(x, y):\n    return 10**mpf((0, 1, 20, 1))\n",    # a huge constant exponent
+    "def g(x, y):\n    return __import__('os')\n",
+    "def g(x, y):\n    return findroot(x, y)\n",            # an mpmath name not on the list
+])
+def test_mpmath_whitelist_refuses(src):
+    from ddecont._compiled import GeneratedCodeError, load_mpmath_functions
+
+    with pytest.raises(GeneratedCodeError):
+        load_mpmath_functions(src, {"g": 2})
+
+
+def test_numpy_code_may_not_call_mpf():
+    from ddecont._compiled import GeneratedCodeError, load_numpy_functions
+
+    with pytest.raises(GeneratedCodeError):
+        load_numpy_functions("def g(x, y):\n    return mpf(3)*x\n", {"g": 2})
+
+
+def test_warm_normal_form_imports_no_sympy(tmp_path):
+    """Hutchinson (r = K = 1): the Hopf point is tau = pi/2, omega = 1 (r tau = pi/2), and it
+    is supercritical (Wright's equation: the bifurcating orbits are stable)."""
+    cold, warm, mods = _warm_run(tmp_path, [
+        "model", "normal-form", str(HUT), "--free", "tau", "--omega", "1", "--json"])
+    assert mods == "[]" and warm == cold
+    assert abs(warm["params"]["tau"] - np.pi / 2) < 1e-15 and warm["params"]["r"] == 1.0
+    assert abs(warm["omega"] - 1) < 1e-15 and warm["criticality"] == "supercritical"
