@@ -27,7 +27,7 @@ from typing import Callable
 from . import _cache
 from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
                         load_numpy_functions)
-from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol
+from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol, lambdify_function
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
 
@@ -187,6 +187,31 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
                 _cache.discard(*self._entry, str(exc), remove=True)
             return getattr(self._symbolic, attr)
 
+    # ----------------------------------------------------------- mpmath, from their own entry
+    @cached_property
+    def _mp_functions(self) -> dict:
+        """``f``, ``df/dlam``, ``df/dp_i`` and the neutral roots as mpmath functions: entry
+        ``<name>|mpmath`` (printed as ``lambdify(..., "mpmath", cse=True)`` prints each, so
+        a warm and a cold function evaluate alike), built from the sympy side on a miss."""
+        return mpmath_functions(self, self._entry)
+
+    @cached_property
+    def _mp(self):
+        return self._mp_functions["f"]
+
+    @cached_property
+    def _mp_df(self):
+        return self._mp_functions["dlam"]
+
+    @cached_property
+    def _mp_dp(self) -> dict:
+        return {p: self._mp_functions[f"dp_{i}"] for i, p in enumerate(self.parameters)}
+
+    @cached_property
+    def _neutral_mp(self):
+        return [(self._mp_functions[f"neutral_{i}"], n["multiplicity"])
+                for i, n in enumerate(self._record["neutral"])]
+
     @cached_property
     def _dp(self) -> dict:
         return self._derivatives("dp", "_dp")
@@ -267,6 +292,48 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         if self._shift is not None:
             return self._shift(name)
         return self._symbolic.shifted(name)
+
+
+def _mp_expected(parameters, n_neutral: int) -> dict:
+    n = len(parameters)
+    return {"f": n + 1, "dlam": n + 1, **{f"dp_{i}": n + 1 for i in range(n)},
+            **{f"neutral_{i}": n for i in range(n_neutral)}}
+
+
+def mpmath_functions(cf, entry) -> dict:
+    """The mpmath functions of a compiled ``cf`` (see ``_mp_functions``); ``entry`` is
+    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored)."""
+    from ._compiled import load_mpmath_functions
+
+    n_neutral = len(cf.neutral_root_labels)
+    expected = _mp_expected(cf.parameters, n_neutral)
+    name = None if entry is None else entry[0] + "|mpmath"
+    rec = None if entry is None else _cache.load(name, entry[1])
+    if rec is not None:
+        try:
+            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
+                    and rec["kind"] == "characteristic-mpmath"
+                    and rec["parameters"] == list(cf.parameters)):
+                raise GeneratedCodeError("malformed record")
+            return load_mpmath_functions(rec["code"], expected)
+        except GeneratedCodeError as exc:
+            _cache.discard(name, entry[1], str(exc))
+    from .symbolic.codegen import numpy_source
+
+    sym = cf._symbolic
+    args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
+    table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
+    table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
+    table.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
+    rec = {"kind": "characteristic-mpmath", "parameters": list(cf.parameters),
+           "code": numpy_source(table, "mpmath")}
+    try:
+        fns = load_mpmath_functions(rec["code"], expected)
+    except GeneratedCodeError:  # outside the whitelist: lambdified as the sympy side does
+        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table.items()}
+    if entry is not None:
+        _cache.store(name, entry[1], rec)
+    return fns
 
 
 def _loaded(fn):

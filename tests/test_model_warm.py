@@ -489,3 +489,60 @@ def test_warm_normal_form_imports_no_sympy(tmp_path):
     assert mods == "[]" and warm == cold
     assert abs(warm["params"]["tau"] - np.pi / 2) < 1e-15 and warm["params"]["r"] == 1.0
     assert abs(warm["omega"] - 1) < 1e-15 and warm["criticality"] == "supercritical"
+
+
+# ---------------------------------------------------------------- characteristic, mpmath
+TWO = MODELS / "two_delays.toml"
+CF_MP = "model/characteristic|mpmath"
+
+
+def _cf_mp_values(model):
+    import mpmath
+
+    cf = model.derive().cf
+    with mpmath.workdps(40):
+        lam = mpmath.mpc("0.3", "1.1")
+        p = {"a": "1.25", "b": "0.5", "c": "1", "tau1": "1", "tau2": "2"}
+        return [cf.mp(lam, p), cf.mp_dlam(lam, p), *(cf.mp_dparam(q, lam, p)
+                                                      for q in cf.parameters)]
+
+
+def test_characteristic_mpmath_warm_equals_cold_and_closed_form(cache, monkeypatch):
+    """f = lam + a e^{-lam tau1} + b e^{-lam tau2} (x = 0; c enters only at third order)."""
+    import mpmath
+
+    cold = _cf_mp_values(DDEModel.from_toml(TWO))
+    import sympy
+
+    def refuse(*a, **k):
+        raise AssertionError("sympy work on a warm path")
+
+    monkeypatch.setattr(sympy, "lambdify", refuse)
+    monkeypatch.setattr(sympy, "diff", refuse)
+    warm = _cf_mp_values(DDEModel.from_toml(TWO))
+    assert warm == cold
+    with mpmath.workdps(40):
+        lam, a, b = mpmath.mpc("0.3", "1.1"), mpmath.mpf("1.25"), mpmath.mpf("0.5")
+        e1, e2 = mpmath.exp(-lam), mpmath.exp(-2 * lam)
+        ref = [lam + a * e1 + b * e2, 1 - a * e1 - 2 * b * e2, e1, e2, 0, -a * lam * e1,
+               -b * lam * e2]
+        assert all(abs(u - v) < mpmath.mpf(10) ** -37 for u, v in zip(warm, ref, strict=True))
+
+
+@pytest.mark.parametrize("case", list(_cases("m")))
+def test_hostile_characteristic_mpmath_entry(cache, tmp_path, capsys, case):
+    marker = tmp_path / "MARKER"
+    cold = _cf_mp_values(DDEModel.from_toml(TWO))
+    path = _entry(cache, CF_MP)
+    if case == "truncated":
+        path.write_text(path.read_text()[:100])
+    else:
+        mutate, rehash = _cases(marker)[case]
+        rewrite_entry(path, mutate, rehash)
+    capsys.readouterr()
+    again = _cf_mp_values(DDEModel.from_toml(TWO))
+    err = capsys.readouterr().err
+    assert not marker.exists() and again == cold
+    assert err.count("\n") == 1 and "re-deriving" in err, err
+    _cf_mp_values(DDEModel.from_toml(TWO))
+    assert capsys.readouterr().err == ""

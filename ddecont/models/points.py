@@ -37,7 +37,6 @@ from __future__ import annotations
 import re
 
 import mpmath
-import sympy as sp
 
 from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, double_hopf_system,
                                   fold_curve, generalized_hopf_system, hopf_curve,
@@ -60,6 +59,8 @@ def equilibrium_equations(model) -> MpEquations | None:
         return None
 
     def build():
+        import sympy as sp  # only for a numeric equilibrium: a symbolic one needs no sympy
+
         cur, delayed, rhs = model.state_symbols()
         xs = [sp.Symbol(n) for n in d.equilibrium_names]
         sub = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
