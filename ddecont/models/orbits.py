@@ -68,6 +68,8 @@ def model_orbits(model, free: str, lo: float, hi: float, *, from_hopf: int = 1,
     hopf_dicts = [_with_criticality(model, free, fixed, x) for x in hopfs]
     eps_used = default_start_amplitude(h) if eps is None else float(eps)
     guess = _normal_form_guess(hopf_dicts[from_hopf - 1], h, eps_used)
+    for hd in hopf_dicts:  # the other Hopf points' normal forms are not output either
+        hd.pop("_nf", None)
     try:
         start = start_from_hopf(vf, h, L=L, d=d, eps=eps_used,
                                 value=None if guess is None else guess["value"])
