@@ -103,8 +103,9 @@ def _exact_hopf_line(S, kind, free, other, value, lo, hi):
     """
     if kind != "hopf" or S.eq_block is not None:
         return None
-    if len(getattr(S.cf, "delay_labels", ())) > 1:  # a cached function's record: no sympy
-        return None
+    labels = getattr(S.cf, "delay_labels", None)  # a cached function's record: no sympy
+    if labels is not None and tuple(labels) != (free,):
+        return None  # what the split would end in: not one delay, or not the parameter free
     from ..roots.one_delay import characteristic_hopf_points, split_symbolic
     try:
         if split_symbolic(S.cf).tau.name != free:
