@@ -168,18 +168,18 @@ def _ranges(args, p1, p2):
 
 
 def _curve(args):
-    from ..models.analysis import stability_locus
     n = number_flag("--n", args.n, int)
     if n is not None and not 2 <= n <= MAX_GRID:
         raise ValueError(f"parameter 'n' (--n, grid points in P1) must be from 2 to {MAX_GRID}, "
                          f"got {n}")
-    model = load_model(args)
-    if not args.free:
+    if not args.free:  # arguments first: a usage error costs no model loading
         raise ValueError("--free P1 P2 is required")
     p1, p2 = args.free
     if p1 == p2:
         raise ValueError("--free: the two free parameters must differ")
     r = _ranges(args, p1, p2)
+    from ..models.analysis import stability_locus
+    model = load_model(args)
     curve = stability_locus(model, args.kind, p1, p2, r[p1], r[p2],
                             n=25 if n is None else n, fixed=model_params(args),
                             progress=_progress(args, "curve"), **_resume(args),
@@ -243,9 +243,9 @@ def run_curve_model(args) -> int:
 
 def run_points_model(args) -> int:
     """Codimension-two points on the locus, refined in mpmath to ``--digits``."""
-    from ..models.points import refine_points
     digits = number_flag("--digits", args.digits, int)
     model, curve = _curve(args)
+    from ..models.points import refine_points
     exact = dict(item.split("=", 1) for item in args.set or [])  # --set as typed: full precision
     pts = refine_points(model, curve, digits, {k.strip(): v for k, v in exact.items()})
     if args.json:
