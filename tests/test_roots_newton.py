@@ -134,3 +134,24 @@ def test_newton_real_hopf_point_of_a_scalar_dde():
 def test_newton_real_singular_jacobian_flagged():
     res = newton_real(lambda a, b: complex(a + b, a + b), lambda a, b: (1 + 1j, 1 + 1j), [1.0, 2.0])
     assert res.status == "zero-derivative" and not res.converged
+
+
+def test_polish_zero_reaches_rounding_from_a_solver_tolerance():
+    """``polish_zero`` on ``x = cos y, y = sin x`` (the fixed point by mpmath) from a start
+    1e-9 off, as scipy's ``root`` leaves it; a singular Jacobian leaves the point as it is."""
+    import mpmath
+
+    from ddecont.roots.newton import polish_zero
+
+    mpmath.mp.dps = 30
+    ref = mpmath.findroot([lambda x, y: x - mpmath.cos(y), lambda x, y: y - mpmath.sin(x)],
+                          (0.8, 0.7))
+    ref = np.array([float(ref[0]), float(ref[1])])
+    F = lambda v: np.array([v[0] - np.cos(v[1]), v[1] - np.sin(v[0])])  # noqa: E731
+    J = lambda v: np.array([[1.0, np.sin(v[1])], [-np.cos(v[0]), 1.0]])  # noqa: E731
+    x = polish_zero(F, J, ref + np.array([1e-9, -2e-9]))
+    assert np.max(np.abs(x - ref)) < 4e-16
+    start = np.array([0.3, 0.2])
+    same = polish_zero(lambda v: np.array([v[0] ** 2 + 1.0, 0.0]), lambda v: np.zeros((2, 2)),
+                       start)
+    assert np.array_equal(same, start)

@@ -786,13 +786,6 @@ def test_ivlev_orbits_against_rk4():
         assert last["amplitude"][v] == pytest.approx(A, rel=1e-3)
 
 
-EQ_BUG = ("bug: the numerically solved equilibrium (models/linearization.py solve_equilibrium, "
-          "scipy root 'hybr' at its default xtol, no Newton polish) is 3.7e-12 off in x; "
-          "simulate --model fits the exponent of x - x_eq, whose offset floor biases the fit "
-          "by 2e-4 relative at --t-end 100 (RK4 here, same window: 1e-7)")
-
-
-@pytest.mark.xfail(strict=True, reason=EQ_BUG)
 def test_ivlev_equilibrium_to_rounding():
     mpmath.mp.dps = 30
     F = lambda x: 1 - mpmath.exp(-x)
@@ -803,7 +796,6 @@ def test_ivlev_equilibrium_to_rounding():
     assert d["equilibrium"]["y"] == pytest.approx(float(y(x)), rel=1e-14)
 
 
-@pytest.mark.xfail(strict=True, reason=EQ_BUG)
 def test_ivlev_simulate_decay_rate():
     d = _cli(["simulate", "--model", IVLEV, "--set", "tau1=1", "--t-end", "100"])
     z = ivlev_hand(tau1=1.0).collocation_roots()[0]

@@ -39,6 +39,7 @@ import numpy as np
 from .._result import JsonResult
 from .._validation import check_finite
 from ..characteristic import merge_params
+from ..roots.newton import polish_zero
 from .parse import ModelError
 
 __all__ = ["ModelDerivation", "delay_matrices", "parameter_values", "symbolic_text",
@@ -175,15 +176,16 @@ class ModelDerivation(JsonResult):
 
         n = len(variables)
         x0 = np.array([float(self._fn[f"guess_{i}"](*pv)) for i in range(n)])
-        sol = root(lambda x: self._vector("F", n, [*x, *pv]), x0,
-                   jac=lambda x: self._matrix("J", n, n, [*x, *pv]), method="hybr")
-        res = np.max(np.abs(self._vector("F", n, [*sol.x, *pv]))) if np.all(
-            np.isfinite(sol.x)) else np.inf
-        if not res <= EQ_TOL * (1 + np.max(np.abs(sol.x))):
+        F = lambda x: self._vector("F", n, [*x, *pv])  # noqa: E731
+        J = lambda x: self._matrix("J", n, n, [*x, *pv])  # noqa: E731
+        sol = root(F, x0, jac=J, method="hybr")
+        x = polish_zero(F, J, sol.x)
+        res = np.max(np.abs(F(x))) if np.all(np.isfinite(x)) else np.inf
+        if not res <= EQ_TOL * (1 + np.max(np.abs(x))):
             raise ModelError(f"equilibrium: cannot be found numerically at {vals} from the "
                              f"guess {dict(zip(variables, x0.tolist()))} "
                              f"(residual {res:.2g}); give 'equilibrium' or 'equilibrium_guess'")
-        return dict(zip(variables, (float(x) for x in sol.x)))
+        return dict(zip(variables, (float(v) for v in x)))
 
     def _real_value(self, i: int, v: str, pv, vals) -> float:
         """Closed-form coordinate ``v = eq_i(p)``: finite and real.  Evaluated in double

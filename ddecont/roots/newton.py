@@ -48,7 +48,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-__all__ = ["NewtonRoot", "newton", "newton_ratio", "newton_real", "STATUSES"]
+__all__ = ["NewtonRoot", "newton", "newton_ratio", "newton_real", "polish_zero", "STATUSES"]
 
 #: The statuses a :class:`NewtonRoot` can carry (module docstring).
 STATUSES = ("converged", "not-finite", "zero-derivative", "step-limit", "left-region",
@@ -253,3 +253,46 @@ def newton_real(F: Callable, J: Callable, x0: Sequence[float], *, tol: float = 1
         if np.all(np.abs(s * step) <= tol * np.maximum(1.0, np.abs(x))):
             return _result(x, "converged", it + 1, last)
     return _result(x, "max-iterations", maxit, last, f"{maxit} steps, last |step| = {last:.3g}")
+
+
+#: Newton steps of :func:`polish_zero` (after a solver that stops on a relative step such as
+#: scipy's ``root``/``hybr`` at ``xtol`` 1.5e-8, which can leave 1e-12 in the state; one or
+#: two steps reach rounding).
+POLISH_STEPS = 4
+
+
+def polish_zero(F, J, x, steps: int = POLISH_STEPS):
+    """Newton steps ``x <- x - J(x)^-1 F(x)`` on a real system ``F(x) = 0`` from ``x``.
+
+    Each step is kept only if it lowers ``max|F|``, so a point already at rounding is not
+    made worse; the steps stop where ``J`` is singular or a value is not finite.
+
+    Parameters
+    ----------
+    F, J : callable
+        ``F(x)`` (length ``n``) and its ``n x n`` Jacobian.
+    x : array_like
+        Start, e.g. a solver's answer at its default tolerance.
+    steps : int
+        Most steps taken.
+
+    Returns
+    -------
+    numpy.ndarray
+        The last accepted point (``x`` itself if no step lowered the residual).
+    """
+    x = np.asarray(x, dtype=float)
+    with np.errstate(all="ignore"):
+        r = np.max(np.abs(F(x))) if np.all(np.isfinite(x)) else np.inf
+        for _ in range(steps):
+            if not np.isfinite(r) or r == 0:
+                break
+            try:
+                y = x - np.linalg.solve(J(x), F(x))
+            except (np.linalg.LinAlgError, ValueError, ZeroDivisionError, OverflowError):
+                break
+            ry = np.max(np.abs(F(y))) if np.all(np.isfinite(y)) else np.inf
+            if not ry < r:
+                break
+            x, r = y, ry
+    return x
