@@ -157,3 +157,23 @@ def test_a_blow_up_is_cut_and_said(capsys):
     r = simulate_model(model, t_end=5.0, perturbation=0, initial={"x": 3.0})
     assert r.diverged and 0 < r.t[-1] < 1.0 and np.all(np.isfinite(r.x))
     assert math.isnan(r.growth_rate) and r.message
+
+
+def test_text_output_gives_the_fit_with_its_error_estimate(capsys, tmp_path):
+    """The text form prints the growth rate with its estimated error, and the Lambert-W
+    rightmost root of Hutchinson's linearisation lies within a few estimates of it; with no
+    linear phase (a perturbation beyond the fit's bound) it says so instead of printing nan."""
+    from scipy.special import lambertw
+
+    path = "examples/models/hutchinson.toml"
+    assert main(["simulate", "--model", path, "--set", "r=1.2", "--t-end", "60"]) == 0
+    line = next(ln for ln in capsys.readouterr().out.splitlines() if ln.startswith("growth"))
+    words = line.split()
+    rate, err = float(words[2]), float(words[4])
+    lam = complex(lambertw(-1.2, 0))  # u' = -r u(t - 1) at x* = K, tau = 1: lam = W0(-r)
+    assert 0 < err < 1e-4 and abs(rate - lam.real) <= 5 * err + 1e-9
+    f = tmp_path / "linear.toml"
+    f.write_text(LINEAR.replace("k = 0.7", "k = 3.0"))
+    assert main(["simulate", "--model", str(f), "--t-end", "20", "--perturbation", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "not fitted" in out and "nan" not in out

@@ -180,7 +180,16 @@ def run_model(args) -> int:
         return 0
     print(f"model {res.model}  t_end={res.run['t_end']:g} dt={res.run['dt']:.6g}  "
           f"{', '.join(f'{k}={v:g}' for k, v in res.parameters.items())}")
-    print(f"growth rate     {res.growth_rate:.8g}  frequency {res.frequency:.8g}  (fit over t in "
-          f"[{res.growth_window[0]:.6g}, {res.growth_window[1]:.6g}]){'  ' + res.message if res.message else ''}")
+    if res.growth_rate != res.growth_rate:  # nan: no linear phase to fit
+        print(f"growth rate     not fitted: {res.message}")
+    else:
+        _print_growth(res)
     print(f"final state     {', '.join(f'{k}={v:.8g}' for k, v in res.final.items())}")
     return 0
+
+
+def _print_growth(res) -> None:
+    print(f"growth rate     {res.growth_rate:.8g} +/- {res.growth_rate_error:.2g}  frequency "
+          f"{res.frequency:.8g} +/- {res.frequency_error:.2g}  (fit over t in "
+          f"[{res.growth_window[0]:.6g}, {res.growth_window[1]:.6g}]; error estimates)"
+          f"{'  ' + res.message if res.message else ''}")
