@@ -389,12 +389,6 @@ def test_nicholson_simulate_decay_rate():
     assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-5)
 
 
-@pytest.mark.xfail(strict=True, reason="bug: model stability --n-roots 3 at p = 0.47569932, "
-                   "tau = 5 (p near d e, where the delayed coefficient c = -7e-12 nearly vanishes; "
-                   "roots -0.175, -5.4635, -5.4697 +- 1.305i by Lambert W) exits 2, as for bad "
-                   "input, with 'spectral proposals (... 1 of 3 roots resolved, N = 384) disagree "
-                   "with the certified count 0 ... or fall short of 3' (roots/spectral.py): "
-                   "neither the roots nor a message the user can act on")
 def test_nicholson_stability_where_the_delayed_coefficient_nearly_vanishes():
     rc, out, err = _run(["model", "stability", NICHOLSON, "--set", "p=0.47569932", "--set", "tau=5",
                          "--n-roots", "3"])

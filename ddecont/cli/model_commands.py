@@ -134,8 +134,11 @@ def run_stability_model(args) -> int:
     else:
         print(f"{'stable' if res.stable else 'unstable'}: {res.unstable} unstable root(s); "
               f"rightmost {', '.join(f'{z:.8g}' for z in res.rightmost)}")
-        if res.note:
+        if res.note and res.status != "partial":
             print(res.note)
+    if res.status == "partial":  # a partial result: exit 1, as diagram (docs/limits.rst)
+        print(f"ddecont model stability: warning: {res.note}", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -63,7 +63,8 @@ from ..errors import RootCountError
 from .delay_free import determinant_polynomial
 from .polynomial import count_polynomial_unstable
 from .spectral_polish import (NEWTON_MAXIT, NEWTON_TOL, check_system, polish_root,
-                              polished_set, snap_real)
+                              polished_set, root_order, snap_real)
+from .spectral_strip import strip_roots
 from .unstable import AXIS_TOL, count_unstable
 
 __all__ = ["chebyshev_generator", "spectral_eigenvalues", "polish_root", "rightmost_roots",
@@ -155,6 +156,15 @@ class SpectralRoots(JsonResult):
         fewer than ``k`` exist); ``None`` when there are infinitely many.
     note : str
         Why fewer than ``k`` roots are listed (empty otherwise).
+    status : str
+        ``"ok"``, or ``"partial"`` when fewer than ``k`` roots could be resolved although
+        more exist (only with ``partial=True``; ``note`` says how many and why).  The count
+        ``unstable`` is certified either way.
+    methods : list of str
+        How each root was found: ``"collocation"`` (Chebyshev proposals polished on
+        ``det Delta``), ``"argument principle"`` (the strip search of
+        :mod:`~ddecont.roots.spectral_strip`, for roots too far left for collocation) or
+        ``"polynomial"`` (companion roots of a polynomial ``det Delta``).
     """
 
     roots: list
@@ -166,6 +176,8 @@ class SpectralRoots(JsonResult):
     multiplicities: list = field(default_factory=list)
     roots_exist: int | None = None
     note: str = ""
+    status: str = "ok"
+    methods: list = field(default_factory=list)
 
     @property
     def stable(self) -> bool:
@@ -178,7 +190,8 @@ class SpectralRoots(JsonResult):
                 "certified_list": self.certified_list, "nodes": self.nodes,
                 "multiplicities": list(self.multiplicities),
                 "neutral": [[c(z), k] for z, k in self.neutral],
-                "roots_exist": self.roots_exist, "note": self.note}
+                "roots_exist": self.roots_exist, "note": self.note, "status": self.status,
+                "methods": list(self.methods)}
 
 
 def _cut(roots, k):
@@ -193,7 +206,7 @@ def _cut(roots, k):
 
 def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=None, params=None,
                     certify_list: bool = True, n_nodes: int = N_INITIAL,
-                    max_nodes: int = N_MAX) -> SpectralRoots:
+                    max_nodes: int = N_MAX, partial: bool = False) -> SpectralRoots:
     """The ``k`` rightmost roots of (1) and the certified unstable count.
 
     Parameters
@@ -208,8 +221,11 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
         values (an ODE, every delayed matrix zero, or delayed terms that cancel:
         :func:`~ddecont.roots.delay_free.determinant_polynomial`) and has fewer than ``k``
         distinct roots: then all of them, with ``roots_exist`` and ``note`` saying so.
-        Otherwise ``N`` grows until ``k`` roots are resolved, or
-        :class:`~ddecont.errors.RootCountError` names what failed.
+        Otherwise ``N`` grows until ``k`` roots are resolved; where collocation at
+        ``max_nodes`` resolves fewer (roots with ``Re lam tau_max`` far below zero), the strip
+        left of them is searched by the argument principle
+        (:mod:`~ddecont.roots.spectral_strip`, cost capped); if that falls short too, a
+        partial result (``partial``) or :class:`~ddecont.errors.RootCountError` with its note.
     cf : CharacteristicFunction
         ``det Delta`` as a characteristic function (neutral roots declared);
         its :func:`count_unstable` at ``params`` is the certified count.
@@ -221,11 +237,16 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
         no root is missing right of the ``k``-th.
     n_nodes, max_nodes : int
         First and largest Chebyshev degree ``N`` (doubled on disagreement).
+    partial : bool
+        Where fewer than ``k`` roots can be resolved by either method although the counts
+        agree, return the certified ones with ``status="partial"`` and a ``note`` instead of
+        raising.
 
     Raises
     ------
     RootCountError
-        If the proposals never agree with the certified counts.
+        If the proposals never agree with the certified counts (or, unless ``partial``,
+        fewer than ``k`` roots are resolved).
     """
     if cf is None:
         raise ValueError("rightmost_roots needs the characteristic function 'cf' to certify")
@@ -267,23 +288,77 @@ def rightmost_roots(A0, delays: Sequence[float], matrices, k: int = 6, *, cf=Non
         if ok:
             mult = [m for _, m in found[:k]]
             return SpectralRoots(snap_real(roots[:k], mult, sys_), cnt.count, list(cnt.on_axis),
-                                 certified, N, neutral, mult)
+                                 certified, N, neutral, mult, methods=["collocation"] * k)
         if 2 * N > max_nodes:
+            if n_right == cnt.count and n_on >= n_axis:  # only roots further left are missing
+                return _with_strip(found, sys_, k, cf, params, cnt, neutral, N, partial)
             raise RootCountError(_failure(n_right, n_on, len(roots), k, N, cnt, n_axis, params))
         N *= 2
 
 
 def _failure(n_right, n_on, n_roots, k, N, cnt, n_axis, params) -> str:
-    """The message of a collocation that never agreed, naming what failed."""
-    if n_right == cnt.count and n_on >= n_axis and n_roots >= k:
-        return (f"the {k} rightmost roots found by spectral collocation (N = {N}) are not "
-                f"certified: the count right of the cut after the {k}-th disagrees at {params}")
-    if n_right == cnt.count and n_on >= n_axis:
-        return (f"only {n_roots} of the {k} requested roots were resolved by spectral "
-                f"collocation at the largest Chebyshev degree N = {N} (the others lie too far "
-                f"left, or are too ill-conditioned, for it); ask for fewer roots at {params}")
-    return (f"spectral proposals ({n_right} with Re lam > 0, {n_on} on the axis, N = {N}) "
-            f"disagree with the certified count {cnt.count} (on axis {n_axis}) at {params}")
+    """The message of a collocation whose roots right of the axis never agreed with the
+    certified count."""
+    return (f"{cnt.count} roots have Re lam > 0 (certified count, {n_axis} more on the axis), "
+            f"but spectral collocation at its largest Chebyshev degree N = {N} resolves "
+            f"{n_right} there ({n_on} on the axis): at {params} the roots right of the axis "
+            f"are too many or too large for it (the delays times the coefficients' size are "
+            f"too large)")
+
+
+def _with_strip(found, s, k, cf, params, cnt, neutral, N, partial) -> SpectralRoots:
+    """The ``k`` rightmost roots when collocation at degree ``N`` resolved fewer (or could not
+    certify the ``k``-th): the strip left of them searched by the argument principle
+    (:func:`~ddecont.roots.spectral_strip.strip_roots`), collocation's roots kept where both
+    found one.  Short of ``k``: the certified roots and a note (``status="partial"``), or,
+    unless ``partial``, :class:`RootCountError` with that note."""
+    tol = AXIS_TOL * cnt.radius
+    x_left = min([z.real for z, _ in found] + [0.0])
+    res = strip_roots(cf, params, k, max(1.0, 1.25 * -x_left + 0.5))
+    merged, methods = _merge(found, res.roots)
+    n_right = sum(m for z, m in merged if z.real > tol)
+    if res.roots and n_right != cnt.count:
+        raise RootCountError(f"the argument-principle roots right of the axis ({n_right}) "
+                             f"disagree with the certified count {cnt.count} at {params}")
+    if res.complete:
+        x = _cut([z for z, _ in merged], k)
+        certified = x is None and len(merged) == k  # all roots right of -sigma are these
+        if x is not None:
+            sh = shifted_function(cf)
+            c2 = count_unstable(sh, params={**params, SHIFT_PARAMETER: x})
+            certified = c2.count + sum(m for _, m in c2.on_axis) == sum(
+                m for z, m in merged if z.real > x)
+        mult = [m for _, m in merged[:k]]
+        return SpectralRoots(snap_real([z for z, _ in merged[:k]], mult, s), cnt.count,
+                             list(cnt.on_axis), certified, N, neutral, mult,
+                             methods=methods[:k])
+    got = [(z, m) for z, m in merged if z.real > -res.sigma] if res.roots else []
+    note = (f"only {len(got)} of the {k} requested roots were resolved: the others lie left "
+            f"of Re lam = {-res.sigma:.6g} (certified count: {res.count} root(s), with "
+            f"multiplicity, right of that line), beyond spectral collocation at the largest "
+            f"Chebyshev degree N = {N} and the argument-principle search ({res.reason}); "
+            f"ask for fewer roots (--n-roots {max(len(got), 1)})")
+    if not partial:
+        raise RootCountError(f"{note}, at {params}")
+    mult = [m for _, m in got]
+    return SpectralRoots(snap_real([z for z, _ in got], mult, s), cnt.count, list(cnt.on_axis),
+                         bool(got), N, neutral, mult, note=note, status="partial",
+                         methods=methods[:len(got)])
+
+
+def _merge(found, located):
+    """Collocation roots ``found`` with the argument-principle roots ``located``: every located
+    root, replaced by collocation's where one lies within ``1e-8 (1 + |z|)``; the method of
+    each.  Without located roots, collocation's."""
+    if not located:
+        return list(found), ["collocation"] * len(found)
+    out, methods = [], []
+    for z, m in located:
+        near = [w for w, _ in found if abs(w - z) <= 1e-8 * (1.0 + abs(z))]
+        out.append((near[0] if near else z, m))
+        methods.append("collocation" if near else "argument principle")
+    order = sorted(range(len(out)), key=lambda i: root_order(out[i][0]))
+    return [out[i] for i in order], [methods[i] for i in order]
 
 
 def _finite_roots(poly, s, k, cnt, neutral, params) -> SpectralRoots:
@@ -320,4 +395,5 @@ def _finite_roots(poly, s, k, cnt, neutral, params) -> SpectralRoots:
         f"in it): "
         f"only {len(found)} distinct root(s), {d} with multiplicity, exist"
         + (" besides the neutral ones" if neutral else "") + f"; {k} were asked for")
-    return SpectralRoots(roots, cnt.count, list(cnt.on_axis), True, 0, neutral, mult, d, note)
+    return SpectralRoots(roots, cnt.count, list(cnt.on_axis), True, 0, neutral, mult, d, note,
+                         methods=["polynomial"] * len(roots))
