@@ -63,8 +63,8 @@ from ..errors import RootCountError
 from .delay_free import determinant_polynomial
 from .polynomial import count_polynomial_unstable
 from .spectral_polish import (NEWTON_MAXIT, NEWTON_TOL, check_system, polish_root,
-                              polished_set, root_order, snap_real)
-from .spectral_strip import strip_roots
+                              polished_set, snap_real)
+from .spectral_strip import merge_roots, strip_roots
 from .unstable import AXIS_TOL, count_unstable
 
 __all__ = ["chebyshev_generator", "spectral_eigenvalues", "polish_root", "rightmost_roots",
@@ -313,9 +313,8 @@ def _with_strip(found, s, k, cf, params, cnt, neutral, N, partial) -> SpectralRo
     found one.  Short of ``k``: the certified roots and a note (``status="partial"``), or,
     unless ``partial``, :class:`RootCountError` with that note."""
     tol = AXIS_TOL * cnt.radius
-    x_left = min([z.real for z, _ in found] + [0.0])
-    res = strip_roots(cf, params, k, max(1.0, 1.25 * -x_left + 0.5))
-    merged, methods = _merge(found, res.roots)
+    res = strip_roots(cf, params, k, found)
+    merged, methods = merge_roots(found, res.roots)
     n_right = sum(m for z, m in merged if z.real > tol)
     if res.roots and n_right != cnt.count:
         raise RootCountError(f"the argument-principle roots right of the axis ({n_right}) "
@@ -344,21 +343,6 @@ def _with_strip(found, s, k, cf, params, cnt, neutral, N, partial) -> SpectralRo
     return SpectralRoots(snap_real([z for z, _ in got], mult, s), cnt.count, list(cnt.on_axis),
                          bool(got), N, neutral, mult, note=note, status="partial",
                          methods=methods[:len(got)])
-
-
-def _merge(found, located):
-    """Collocation roots ``found`` with the argument-principle roots ``located``: every located
-    root, replaced by collocation's where one lies within ``1e-8 (1 + |z|)``; the method of
-    each.  Without located roots, collocation's."""
-    if not located:
-        return list(found), ["collocation"] * len(found)
-    out, methods = [], []
-    for z, m in located:
-        near = [w for w, _ in found if abs(w - z) <= 1e-8 * (1.0 + abs(z))]
-        out.append((near[0] if near else z, m))
-        methods.append("collocation" if near else "argument principle")
-    order = sorted(range(len(out)), key=lambda i: root_order(out[i][0]))
-    return [out[i] for i in order], [methods[i] for i in order]
 
 
 def _finite_roots(poly, s, k, cnt, neutral, params) -> SpectralRoots:

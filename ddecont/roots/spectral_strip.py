@@ -30,9 +30,10 @@ from typing import NamedTuple
 
 from ..characteristic import SHIFT_PARAMETER, shifted_function
 from ..errors import RootCountError
+from .spectral_polish import root_order
 from .unstable import count_unstable
 
-__all__ = ["StripSearch", "strip_roots", "RHO_MAX"]
+__all__ = ["StripSearch", "strip_roots", "merge_roots", "RHO_MAX"]
 
 #: Largest modulus bound of the shifted function (half-height of the rectangle) searched.
 RHO_MAX = 1e3
@@ -95,10 +96,14 @@ def _next_sigma(sh, vals, sigma):
     return hi
 
 
-def strip_roots(cf, vals, k: int, sigma0: float, *, count_max: int | None = None,
+def strip_roots(cf, vals, k: int, known, *, count_max: int | None = None,
                 rho_max: float = RHO_MAX) -> StripSearch:
-    """All roots with ``Re lam > -sigma``, ``sigma >= sigma0`` grown until at least ``k``
-    distinct ones are found (module docstring), within the cost cap.
+    """All roots with ``Re lam > -sigma``, ``sigma`` grown until at least ``k`` distinct ones
+    are found (module docstring), within the cost cap.
+
+    The roots ``known`` (collocation's) right of a line ``Re lam = x`` are kept where the
+    count right of ``x`` certifies that they are all there (:func:`known_cut`); the
+    argument principle then searches only ``-sigma < Re lam < x``.
 
     Parameters
     ----------
@@ -107,17 +112,20 @@ def strip_roots(cf, vals, k: int, sigma0: float, *, count_max: int | None = None
         Parameter values of ``cf``.
     k : int
         Distinct roots wanted (neutral roots of ``cf`` are divided out and not counted).
-    sigma0 : float
-        First depth tried (``> 0``): just left of the roots already known.
+    known : list of (complex, int)
+        Roots already found, with multiplicities, by decreasing real part.
     count_max : int, optional
-        Most roots (with multiplicity) a strip may hold; ``4 k + 16`` by default.
+        Most roots (with multiplicity) the strip may hold; ``4 k + 16`` by default.
     rho_max : float
         Largest modulus bound searched.
     """
     count_max = 4 * k + 16 if count_max is None else int(count_max)
     vals = dict(zip(cf.parameters, cf.param_values(vals)))
     sh = shifted_function(cf)
-    sigma, lo, reached, n_reached = max(float(sigma0), 1e-3), None, 0.0, 0
+    x, keep = known_cut(sh, vals, known)
+    n_keep = sum(m for _, m in keep)
+    sigma = max(1.0, 1.25 * -x + 0.5) if x is not None else 1.0
+    lo, reached, n_reached = None, 0.0, 0
     reason = f"{_STEPS} steps were not enough"
     for _ in range(_STEPS):
         if not math.isfinite(sigma) or _bound(sh, vals, sigma) > rho_max:
@@ -139,26 +147,51 @@ def strip_roots(cf, vals, k: int, sigma0: float, *, count_max: int | None = None
             reason = f"the count of roots right of Re lam = {-sigma:.6g} is not certified"
             break
         if c >= k:
-            roots, s, n = _locate(cf, vals, sigma, c)
+            roots, s, n = _locate(cf, vals, sigma, c - n_keep, x)
             if roots is None:
                 reason = f"the {c} roots right of Re lam = {-sigma:.6g} could not all be located"
                 break
-            if len(roots) >= k:
-                return StripSearch(roots, s, n, True, "")
+            if len(roots) + len(keep) >= k:
+                return StripSearch(_sorted(keep + roots), s, n + n_keep, True, "")
         reached, n_reached, lo = sigma, c, sigma
         sigma = _next_sigma(sh, vals, sigma)
     roots = None
-    if n_reached:
-        roots, reached, n_reached = _locate(cf, vals, reached, n_reached)
-    return StripSearch(roots or [], reached, n_reached, False, reason)
+    if n_reached > n_keep:
+        roots, reached, n = _locate(cf, vals, reached, n_reached - n_keep, x)
+        n_reached = n + n_keep
+    elif n_reached:
+        roots = []
+    return StripSearch([] if roots is None else _sorted(keep + roots), reached, n_reached,
+                       False, reason)
 
 
-def _locate(cf, vals, sigma, c):
-    """All roots right of ``Re lam = -sigma`` (``c`` of them, with multiplicity, by the
-    count) by :func:`~ddecont.roots.locate.find_roots` in ``[-sigma, -sigma + R] x [-R, R]``,
-    ``R = 1.05 rho_sigma`` (the left edge nudged by a percent where the count there fails),
-    neutral roots divided out; also the depth used and the rectangle's certified count.
-    The roots are ``None`` when their multiplicities do not add up to that count."""
+def _sorted(roots):
+    return sorted(roots, key=lambda r: root_order(r[0]))
+
+
+def known_cut(sh, vals, known):
+    """A line ``Re lam = x`` and the roots of ``known`` right of it, where the certified
+    count right of ``x`` equals their multiplicities: the longest such prefix of ``known``
+    (cut midway to the next root, or ``0.1 (1 + |z|)`` left of the last).  ``(None, [])``
+    when no prefix is certified."""
+    for j in range(len(known), 0, -1):
+        z = known[j - 1][0].real
+        x = 0.5 * (z + known[j][0].real) if j < len(known) else z - 0.1 * (1.0 + abs(z))
+        if z - x <= 1e-9 * (1.0 + abs(z)):
+            continue
+        c, s = _probe(sh, vals, -x)
+        if c is not None and c == sum(m for _, m in known[:j]):
+            return -s, list(known[:j])
+    return None, []
+
+
+def _locate(cf, vals, sigma, c, right=None):
+    """All roots with ``-sigma < Re lam < right`` (``c`` of them, with multiplicity, by the
+    counts) by :func:`~ddecont.roots.locate.find_roots` in ``[-sigma, right] x [-R, R]``,
+    ``R = 1.05 rho_sigma`` (``right = -sigma + R`` when None; the left edge nudged by a
+    percent where the count there fails); also the depth used and the rectangle's certified
+    count.  The roots are ``None`` when their multiplicities do not add up to that count or
+    it is below ``c``."""
     import numpy as np
 
     from .contours import Rectangle
@@ -168,16 +201,60 @@ def _locate(cf, vals, sigma, c):
     ev = DeflatedFunction(cf, vals, [(np.asarray(ln), m) for ln, m in cf.neutral(vals)])
     f, df = ev.scalar_pair()
     R = max(1.05 * _bound(shifted_function(cf), vals, sigma), 0.1 * sigma)
+    x1 = -sigma + R if right is None else right
+    if c == 0:
+        return [], sigma, 0
     for s in (sigma, sigma * 1.013, sigma * 0.987):
         try:
-            res = find_roots(f, df, Rectangle(-s, -sigma + R, -R, R))
+            res = find_roots(f, df, Rectangle(-s, x1, -R, R))
         except RootCountError:
             continue
         roots = [(complex(z), int(m)) for z, m in zip(res.roots, res.multiplicities)]
         if res.status != "ok" or res.count < c or sum(m for _, m in roots) != res.count:
             return None, sigma, c
-        return roots, s, res.count
+        roots = _resolve_multiple(f, df, roots)
+        return (None if roots is None else roots), s, res.count
     return None, sigma, c
+
+
+#: Half-width (times ``1 + |z|``) of the box in which a multiple zero is located again.
+MULTIPLE_BOX = 1e-3
+
+
+def _resolve_multiple(f, df, roots):
+    """``roots`` with each multiple zero ``(z, m)`` located again in the box of half-width
+    ``MULTIPLE_BOX (1 + |z|)`` about it.
+
+    The moments of a large rectangle cannot tell ``m`` zeros closer than about ``1e-4`` of
+    its size from one ``m``-fold zero (the Hankel matrix's numerical rank); in the small box
+    they are told apart down to about ``1e-7 (1 + |z|)``.  What is still multiple there is
+    kept with its multiplicity (``m`` zeros, with multiplicity, in that box).  None when
+    the small box's count is not ``m``.
+    """
+    from .contours import Rectangle
+    from .locate import find_roots
+
+    out = []
+    for z, m in roots:
+        if m == 1:
+            out.append((z, m))
+            continue
+        got = None
+        for h in (MULTIPLE_BOX, 1.37 * MULTIPLE_BOX):
+            h *= 1.0 + abs(z)
+            try:
+                res = find_roots(f, df, Rectangle(z.real - h, z.real + h, z.imag - h,
+                                                  z.imag + h))
+            except RootCountError:
+                continue
+            if res.status == "ok" and res.count == m:
+                got = [(complex(w), int(k)) for w, k in zip(res.roots, res.multiplicities)]
+                break
+        if got is None:
+            return None
+        out.extend(got)
+    out.sort(key=lambda r: root_order(r[0]))
+    return out
 
 
 def _bisect(sh, vals, lo, hi, k, count_max):
@@ -196,3 +273,18 @@ def _bisect(sh, vals, lo, hi, k, count_max):
         else:
             return mid, c
     return hi, c
+
+
+def merge_roots(found, located):
+    """Collocation roots ``found`` with the argument-principle roots ``located``: every located
+    root, replaced by collocation's where one lies within ``1e-8 (1 + |z|)``; the method of
+    each.  Without located roots, collocation's."""
+    if not located:
+        return list(found), ["collocation"] * len(found)
+    out, methods = [], []
+    for z, m in located:
+        near = [w for w, _ in found if abs(w - z) <= 1e-8 * (1.0 + abs(z))]
+        out.append((near[0] if near else z, m))
+        methods.append("collocation" if near else "argument principle")
+    order = sorted(range(len(out)), key=lambda i: root_order(out[i][0]))
+    return [out[i] for i in order], [methods[i] for i in order]
