@@ -31,7 +31,14 @@ Its eigenvalues converge spectrally (geometrically in ``N``) to the roots of
    ``K`` roots reported are the ``K`` rightmost ones;
 3. on disagreement ``N`` is doubled (up to ``max_nodes``); if it still
    disagrees, :class:`~ddecont.errors.RootCountError` is raised.  The count
-   reported is always the certified one.
+   reported is always the certified one;
+4. where at ``max_nodes`` the counts agree but fewer than ``K`` roots are resolved (or
+   the ``K``-th is not certified) -- roots with ``Re lam tau_max`` far below zero, whose
+   eigenfunctions ``exp(lam theta)`` vary too much over ``[-tau_max, 0]`` -- the strip
+   left of the certified collocation roots is searched by the argument principle
+   (:mod:`~ddecont.roots.spectral_strip`, cost capped), and the list is certified as in 2.
+   Short of ``K`` even so: a partial result (``status="partial"``, a ``note`` with how many
+   were resolved and how far left the others lie) or an error, as the caller asks.
 
 Proposals are polished as :mod:`~ddecont.roots.spectral_polish` describes: a
 cluster of ``m`` proposals (a multiple root) by Newton with multiplicity ``m``, the

@@ -6,21 +6,25 @@ the interval: a root with ``Re lam tau_max`` far below zero (``e^27`` at ``Re la
 -27``) is out of its reach at any practical degree ``N``.  Such roots are located here by a
 second, certified method:
 
+* the roots already found by collocation are kept right of a line ``Re lam = x`` where the
+  certified count right of ``x`` equals their multiplicities (:func:`known_cut`);
 * the count ``c(sigma)`` of roots with ``Re lam > -sigma`` is the certified unstable count
   (:func:`~ddecont.roots.count_unstable`) of the shifted function
   ``g(mu) = f(mu - sigma)`` (:func:`~ddecont.characteristic.shifted_function`);
 * ``sigma`` grows, each step doubling the modulus bound ``rho_sigma`` of ``g`` (every root
   with ``Re lam >= -sigma`` has ``|lam + sigma| <= rho_sigma``), until ``c(sigma) >= k``;
   when a step overshoots (``c > count_max``) it is bisected back;
-* the roots of the strip are then all located by contour moments and Newton in the
-  rectangle ``[-sigma, -sigma + R] x [-R, R]``, ``R >= rho_sigma``
-  (:func:`~ddecont.roots.locate.rightmost`); their multiplicities must add up to the
-  certified count of the rectangle.
+* the roots of the strip left of ``x`` are then all located by contour moments and Newton
+  (:func:`~ddecont.roots.locate.find_roots`) in the rectangle
+  ``[-sigma, x] x [-R, R]``, ``R = 1.05 rho_sigma``; their multiplicities must add up to
+  the certified count of the rectangle.  A multiple zero found there is located again in
+  a box of half-width ``MULTIPLE_BOX (1 + |z|)`` about it: the moments of a large
+  rectangle take zeros closer than about ``1e-4`` of its size for one multiple zero.
 
 Cost cap: ``rho_sigma <= RHO_MAX`` and at most ``count_max`` roots in the strip (the count
 along the left edge grows with ``rho_sigma tau_max``).  Where the cap stops the search,
 the certified ``c(sigma) < k`` still says that the missing roots lie left of
-``Re lam = -sigma``: :class:`StripSearch` records that ``sigma``.
+``Re lam = -sigma``: :class:`StripSearch` records that ``sigma`` and the roots right of it.
 """
 
 from __future__ import annotations
@@ -161,6 +165,8 @@ def strip_roots(cf, vals, k: int, known, *, count_max: int | None = None,
         n_reached = n + n_keep
     elif n_reached:
         roots = []
+    if roots is None and keep:  # only the kept roots are certified complete, right of x
+        return StripSearch(keep, -x, n_keep, False, reason)
     return StripSearch([] if roots is None else _sorted(keep + roots), reached, n_reached,
                        False, reason)
 
