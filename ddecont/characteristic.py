@@ -36,8 +36,7 @@ import numpy as np
 
 from ._validation import check_finite
 from .characteristic_coefficients import CoefficientMethods
-from .characteristic_derived import (SHIFT_PARAMETER, derived_function, shifted_function,
-                                     shifted_symbolic)
+from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
 from .characteristic_symbols import NeutralRoot, exp_decomposition, lam_symbol, lambdify_function
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
@@ -376,10 +375,13 @@ class CharacteristicFunction(CoefficientMethods):
     def shifted(self, name: str) -> "CharacteristicFunction":
         """``g(mu; p, x) = f(mu + x; p)`` with the extra parameter ``x`` called ``name``.
 
-        The neutral roots become ``lam_n - x``.  (A cached function returns the
-        cached shifted function; see :mod:`ddecont.characteristic_cache`.)
+        The neutral roots become ``lam_n - x``.  It is evaluated from this function's
+        own numerics (:class:`~ddecont.characteristic_shift.NumericShift`); its sympy
+        form (:func:`~ddecont.characteristic_derived.shifted_symbolic`) is built on demand.
         """
-        return shifted_symbolic(self, name)
+        from .characteristic_shift import NumericShift
+
+        return NumericShift(self, name)
 
     @classmethod
     def from_string(cls, text: str, parameters: Sequence[str], **kw) -> "CharacteristicFunction":

@@ -147,14 +147,13 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     """
 
     def __init__(self, rec: dict, functions: dict, *, symbolic: CharacteristicFunction | None = None,
-                 shift: Callable | None = None, entry: tuple | None = None):
+                 entry: tuple | None = None):
         # the dataclass __init__ is bypassed on purpose: no sympy work here
         self.parameters = tuple(rec["parameters"])
         self.name = rec["name"]
         self.defaults = dict(rec["defaults"])
         self.real_coefficients = rec["real_coefficients"]
         self._record = rec
-        self._shift = shift
         self._entry = entry  # (name, source) of the cache entry, if any
         fn = functions
         d = self.__dict__
@@ -289,9 +288,10 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
                 f"delays={self._record['delays']}, neutral_roots=[{nr}])")
 
     def shifted(self, name: str) -> CharacteristicFunction:
-        if self._shift is not None:
-            return self._shift(name)
-        return self._symbolic.shifted(name)
+        """``f(mu + x)`` evaluated from this function's loaded code (no entry of its own)."""
+        from .characteristic_shift import NumericShift
+
+        return NumericShift(self, name)
 
 
 def _mp_expected(parameters, n_neutral: int) -> dict:
@@ -363,8 +363,9 @@ def cached_characteristic(name: str, source: str, build: Callable[[], Characteri
     build : callable
         Returns the sympy-backed :class:`CharacteristicFunction` (cold path).
     shifts : bool
-        Cache the shifted functions (:meth:`CharacteristicFunction.shifted`)
-        as entries of their own too.
+        Ignored (kept for callers): a shifted function
+        (:meth:`CharacteristicFunction.shifted`) is evaluated from this one's code
+        (:class:`~ddecont.characteristic_shift.NumericShift`) and has no entry of its own.
 
     Returns
     -------
@@ -372,12 +373,7 @@ def cached_characteristic(name: str, source: str, build: Callable[[], Characteri
         Or the built function itself where the cache is off.
     """
     holder: dict = {}
-
-    def shift(xname):
-        return cached_characteristic(f"{name}|shift:{xname}", source,
-                                     lambda: holder["cf"]._symbolic.shifted(xname), shifts=False)
-
-    kw = {"shift": shift if shifts else None, "entry": (name, source)}
+    kw = {"entry": (name, source)}
     rec = _cache.load(name, source)
     if rec is not None:
         try:
