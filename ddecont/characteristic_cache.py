@@ -28,24 +28,24 @@ from . import _cache
 from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
                         load_numpy_functions)
 from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol, lambdify_function
+from .characteristic_dparam import (MAX_EXPRESSION, dparam_functions, dparam_table,
+                                    expression_parser, round_trips)
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
 
 _IDENT = re.compile(r"^(?!__)[A-Za-z_][A-Za-z0-9_]*$")
-#: Longest expression string accepted from a record.
-MAX_EXPRESSION = 2_000_000
 
 
-def _function_table(cf: CharacteristicFunction):
-    """``{name: (args, expr)}`` of every numeric callable, and the bound layout (or error)."""
+def _function_table(cf: CharacteristicFunction, dparam: bool = True):
+    """``{name: (args, expr)}`` of every numeric callable (the parameter derivatives only
+    with ``dparam``), and the bound layout (or error)."""
     import sympy as sp
 
     syms = cf.parameter_symbols
     args = (lam_symbol(),) + syms
     table = {"f": (args, cf.expr), "dlam": (args, cf.dlam_expr), "d2lam": (args, cf.d2lam_expr)}
-    for i, s in enumerate(syms):
-        table[f"dp_{i}"] = (args, cf.expr.diff(s))
-        table[f"dlam_dp_{i}"] = (args, cf.dlam_expr.diff(s))
+    if dparam:
+        table.update(dparam_table(cf))
     for i, nr in enumerate(cf.neutral_roots):
         table[f"neutral_{i}"] = (syms, sp.sympify(nr.value))
     try:
@@ -69,10 +69,15 @@ def _function_table(cf: CharacteristicFunction):
 
 
 def characteristic_record(cf: CharacteristicFunction) -> dict:
-    """The cache payload of ``cf``: expression strings and generated numpy source."""
+    """The cache payload of ``cf``: expression strings and generated numpy source.
+
+    The parameter derivatives are left to their own entry (``"dparam": "entry"``, see
+    :mod:`ddecont.characteristic_dparam`) when the expression string reads back exactly;
+    otherwise they are printed here (``"inline"``)."""
     from .symbolic.codegen import numpy_source
 
-    table, bound, poly = _function_table(cf)
+    separate = round_trips(cf)
+    table, bound, poly = _function_table(cf, dparam=not separate)
     try:
         delays = [str(d) for d in cf.delays]
     except ValueError:
@@ -83,14 +88,15 @@ def characteristic_record(cf: CharacteristicFunction) -> dict:
             "neutral": [{"value": str(n.value), "multiplicity": int(n.multiplicity),
                          "reason": str(n.reason)} for n in cf.neutral_roots],
             "delays": delays, "bound": bound, "polynomial": None if poly is None else len(poly),
-            "code": numpy_source(table)}
+            "dparam": "entry" if separate else "inline", "code": numpy_source(table)}
 
 
 def _expected(rec) -> dict:
     n = len(rec["parameters"])
     exp = {"f": n + 1, "dlam": n + 1, "d2lam": n + 1}
-    exp.update({f"dp_{i}": n + 1 for i in range(n)})
-    exp.update({f"dlam_dp_{i}": n + 1 for i in range(n)})
+    if rec["dparam"] == "inline":
+        exp.update({f"dp_{i}": n + 1 for i in range(n)})
+        exp.update({f"dlam_dp_{i}": n + 1 for i in range(n)})
     exp.update({f"neutral_{i}": n for i in range(len(rec["neutral"]))})
     exp.update({f"poly_{j}": n for j in range(rec["polynomial"] or 0)})
     b = rec["bound"]
@@ -132,6 +138,7 @@ def _check_record(rec) -> None:
          and all(type(m) is int and 1 <= m <= 1000 for m in b["delayed"]))), "bound")
     pn = rec.get("polynomial")
     need(pn is None or (type(pn) is int and 1 <= pn <= 1000), "polynomial")
+    need(rec.get("dparam") in ("entry", "inline"), "dparam")
     names = set(ps) | {"lam"}
     for text in [rec["expr"], *(n["value"] for n in nr), *rec["delays"]]:
         check_expression_text(text, names, max_length=MAX_EXPRESSION, symbolic_exponents=True)
@@ -177,7 +184,14 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     def _derivatives(self, prefix: str, attr: str) -> dict:
         """``{parameter: function}`` of ``prefix_i`` (validated and compiled now); a piece
         the whitelist refuses is reported once, its entry dropped, and the sympy-backed
-        function's numerics are used instead."""
+        function's numerics are used instead.  Where the record leaves them to their own
+        entry (``"dparam": "entry"``), they come from :func:`dparam_functions`."""
+        if self._record["dparam"] == "entry":
+            try:
+                fns = self._dparam_functions
+            except GeneratedCodeError:  # printed outside the whitelist: sympy-backed
+                return getattr(self._symbolic, attr)
+            return {p: fns[f"{prefix}_{i}"] for i, p in enumerate(self.parameters)}
         try:
             return {p: _loaded(self._functions[f"{prefix}_{i}"])
                     for i, p in enumerate(self.parameters)}
@@ -185,6 +199,10 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
             if self._entry is not None:
                 _cache.discard(*self._entry, str(exc), remove=True)
             return getattr(self._symbolic, attr)
+
+    @cached_property
+    def _dparam_functions(self) -> dict:
+        return dparam_functions(self, self._entry)
 
     # ----------------------------------------------------------- mpmath, from their own entry
     @cached_property
@@ -223,23 +241,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     @cached_property
     def _symbolic(self) -> CharacteristicFunction:
         """The sympy-backed function, from the record's strings via the safe parser."""
-        import sympy as sp
-
-        from .symbolic.grammar import parse_expression_safe
-
-        syms = {p: sp.Symbol(p) for p in self.parameters} | {"lam": lam_symbol()}
-        # internal parameters ("_re_shift") are not names of the grammar: parse them as aliases
-        alias = {p: f"ddecont_internal_{i}" for i, p in enumerate(self.parameters)
-                 if p.startswith("_")}
-        for p, a in alias.items():
-            syms[a] = syms.pop(p)
-        where = f"derivation cache entry {self.name!r}"
-
-        def parse(text):
-            for p, a in alias.items():
-                text = re.sub(rf"\b{re.escape(p)}\b", a, text)
-            return parse_expression_safe(text, syms, where=where, max_length=MAX_EXPRESSION)
-
+        parse = expression_parser(self.parameters, self.name)
         neutral = [NeutralRoot(parse(n["value"]), n["multiplicity"], n["reason"])
                    for n in self._record["neutral"]]
         return CharacteristicFunction(parse(self._record["expr"]), self.parameters, neutral,
@@ -343,7 +345,8 @@ def _loaded(fn):
 def _from_record(rec, **kw) -> CompiledCharacteristicFunction:
     _check_record(rec)
     n = len(rec["parameters"])
-    lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)]
+    lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)
+            if rec["dparam"] == "inline"]
     # parameter-dependent exponents ((p/p0)**n) are accepted: every caller passes floats,
     # complex numbers or arrays (CharacteristicFunction.param_values, the raw fast paths)
     fns = load_numpy_functions(rec["code"], _expected(rec), lazy=lazy, argument_exponents=True)

@@ -258,11 +258,22 @@ def test_function_outside_the_whitelist_is_used_uncached(cache):
         if cache.exists() else True
 
 
+def _build_inline():
+    """``_build`` with a positive ``a``: its string does not read back as the same tree (the
+    parser's ``a`` has no assumptions), so the record holds dp_i / dlam_dp_i inline."""
+    ap = sp.Symbol("a", positive=True)
+    return CharacteristicFunction(EXPR.subs(a, ap), ("a", "b", "tau"),
+                                  [NeutralRoot(-ap + 0 * b, 1, "none")], name="test",
+                                  defaults={"b": 1.0})
+
+
 def test_parameter_derivatives_load_lazily_and_a_tampered_one_is_caught(cache, tmp_path, capsys):
     """dp_i / dlam_dp_i are validated on first use: a planted call there never runs, is
-    reported once, the entry is dropped, and the values are the symbolic function's."""
+    reported once, the entry is dropped, and the values are the symbolic function's.
+    (Inline derivatives; those in an entry of their own: tests/test_characteristic_dparam.py.)"""
     marker = tmp_path / "MARKER"
-    cached_characteristic(NAME, "k1", _build)
+    _build = _build_inline
+    assert cached_characteristic(NAME, "k1", _build)._record["dparam"] == "inline"
     path = _entry(cache)
     pay = PAYLOAD.format(marker=marker)
     _rewrite(path, lambda p: p.__setitem__("code", p["code"].replace(

@@ -58,8 +58,8 @@ def _derivation_sources() -> str:
     here = Path(__file__).parent
     core = here.parent
     paths = [here / n for n in _SOURCES] + sorted((core / "symbolic").glob("*.py")) + [
-        core / n for n in ("characteristic.py", "characteristic_cache.py", "_compiled.py",
-                           "_cache.py")]
+        core / n for n in ("characteristic.py", "characteristic_cache.py",
+                           "characteristic_dparam.py", "_compiled.py", "_cache.py")]
     return _cache.source_hash(paths, "sympy " + _cache.sympy_version())
 
 

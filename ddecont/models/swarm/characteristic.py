@@ -57,8 +57,8 @@ def source_key() -> str:
     here = Path(__file__).parent
     core = here.parent.parent
     paths = [here / n for n in _SOURCES] + sorted((core / "symbolic").glob("*.py")) + \
-        [core / n for n in ("characteristic.py", "characteristic_cache.py", "_compiled.py",
-                            "_cache.py")]
+        [core / n for n in ("characteristic.py", "characteristic_cache.py",
+                            "characteristic_dparam.py", "_compiled.py", "_cache.py")]
     return _cache.source_hash(paths, "sympy " + _cache.sympy_version())
 
 

@@ -1,0 +1,106 @@
+"""Parameter derivatives of a cached characteristic function, as a cache entry of their own.
+
+``df/dp_i`` and ``d^2 f/(dlam dp_i)`` for every parameter are what continuation and Hopf
+curves need; one-point stability never uses them.  Differentiating and printing them is
+the larger half of a cold characteristic record (24 functions for Ivlev's model), so when
+the record's expression string reads back as exactly the expression it was printed from
+(:func:`round_trips`), the record leaves them out and they are derived on first use, from
+the parsed expression, into the entry ``<name>|dparam`` (:func:`dparam_functions`).  The
+parsed and the original expression being the same tree, the code is printed exactly as it
+would have been at the cold derivation: the values are the same, bit for bit.
+
+The entry is untrusted like every other: its numpy source goes through
+:func:`ddecont._compiled.load_numpy_functions` (the AST whitelist); a refused entry gives one
+warning line and is re-derived.
+"""
+
+from __future__ import annotations
+
+import re
+
+from . import _cache
+from ._compiled import GeneratedCodeError, load_numpy_functions
+from .characteristic_symbols import lam_symbol
+
+__all__ = ["dparam_table", "dparam_functions", "expression_parser", "round_trips"]
+
+#: Longest expression string the parser accepts from a record.
+MAX_EXPRESSION = 2_000_000
+
+
+def expression_parser(parameters, name: str):
+    """``parse(text)``: a record's expression string to sympy by the safe grammar parser,
+    with internal parameters (``_re_shift``) read as aliases (they are not grammar names)."""
+    import sympy as sp
+
+    from .symbolic.grammar import parse_expression_safe
+
+    syms = {p: sp.Symbol(p) for p in parameters} | {"lam": lam_symbol()}
+    alias = {p: f"ddecont_internal_{i}" for i, p in enumerate(parameters) if p.startswith("_")}
+    for p, a in alias.items():
+        syms[a] = syms.pop(p)
+    where = f"derivation cache entry {name!r}"
+
+    def parse(text):
+        for p, a in alias.items():
+            text = re.sub(rf"\b{re.escape(p)}\b", a, text)
+        return parse_expression_safe(text, syms, where=where, max_length=MAX_EXPRESSION)
+
+    return parse
+
+
+def round_trips(cf) -> bool:
+    """Whether ``str(cf.expr)`` parses back to ``cf.expr`` itself (the same tree, plain
+    symbols): then derivatives taken later from the record are the cold ones."""
+    try:
+        return expression_parser(cf.parameters, cf.name)(str(cf.expr)) == cf.expr
+    except ValueError:
+        return False
+
+
+def dparam_table(cf) -> dict:
+    """``{dp_i: (args, df/dp_i), dlam_dp_i: (args, d2f/(dlam dp_i))}`` of a sympy-backed ``cf``."""
+    syms = cf.parameter_symbols
+    args = (lam_symbol(),) + syms
+    table = {f"dp_{i}": (args, cf.expr.diff(s)) for i, s in enumerate(syms)}
+    table.update({f"dlam_dp_{i}": (args, cf.dlam_expr.diff(s)) for i, s in enumerate(syms)})
+    return table
+
+
+def _expected(parameters) -> dict:
+    n = len(parameters)
+    return {f"{pre}_{i}": n + 1 for pre in ("dp", "dlam_dp") for i in range(n)}
+
+
+def dparam_functions(cf, entry) -> dict:
+    """``{dp_i, dlam_dp_i: function}`` of a compiled ``cf``: from the entry
+    ``<name>|dparam`` (``entry`` is ``(name, source)`` of ``cf``'s record, or ``None``: then
+    nothing is stored), else derived from ``cf._symbolic`` and stored.
+
+    Raises
+    ------
+    GeneratedCodeError
+        If freshly printed code falls outside the whitelist (the caller then uses the
+        sympy-backed functions, as for a record).
+    """
+    expected = _expected(cf.parameters)
+    name = None if entry is None else entry[0] + "|dparam"
+    rec = None if entry is None else _cache.load(name, entry[1])
+    if rec is not None:
+        try:
+            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
+                    and rec["kind"] == "characteristic-dparam"
+                    and rec["parameters"] == list(cf.parameters)
+                    and isinstance(rec["code"], str)):
+                raise GeneratedCodeError("malformed record")
+            return load_numpy_functions(rec["code"], expected, argument_exponents=True)
+        except GeneratedCodeError as exc:
+            _cache.discard(name, entry[1], str(exc))
+    from .symbolic.codegen import numpy_source
+
+    rec = {"kind": "characteristic-dparam", "parameters": list(cf.parameters),
+           "code": numpy_source(dparam_table(cf._symbolic))}
+    fns = load_numpy_functions(rec["code"], expected, argument_exponents=True)
+    if entry is not None:
+        _cache.store(name, entry[1], rec)
+    return fns
