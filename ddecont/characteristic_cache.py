@@ -289,6 +289,12 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         return (f"CharacteristicFunction({self.name!r}, parameters={list(self.parameters)}, "
                 f"delays={self._record['delays']}, neutral_roots=[{nr}])")
 
+    def one_delay_code(self, delay: str | None = None):
+        """The one-delay split's numerics from the cache (:mod:`ddecont.characteristic_split`)."""
+        from .characteristic_split import memo_one_delay_code
+
+        return memo_one_delay_code(self, self._entry, delay)
+
     def shifted(self, name: str) -> CharacteristicFunction:
         """``f(mu + x)`` evaluated from this function's loaded code (no entry of its own)."""
         from .characteristic_shift import NumericShift

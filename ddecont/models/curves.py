@@ -106,9 +106,9 @@ def _exact_hopf_line(S, kind, free, other, value, lo, hi):
     labels = getattr(S.cf, "delay_labels", None)  # a cached function's record: no sympy
     if labels is not None and tuple(labels) != (free,):
         return None  # what the split would end in: not one delay, or not the parameter free
-    from ..roots.one_delay import characteristic_hopf_points, split_symbolic
+    from ..roots.one_delay import characteristic_hopf_points, split_delay_name
     try:
-        if split_symbolic(S.cf).tau.name != free:
+        if split_delay_name(S.cf) != free:
             return None
         eps = 1e-9 * (hi - lo)
         at = (lambda c: (c, value) if free == S.p1 else (value, c))

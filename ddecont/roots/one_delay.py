@@ -22,7 +22,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["OneDelaySplit", "split_symbolic", "split_one_delay", "characteristic_hopf_points"]
+__all__ = ["OneDelaySplit", "split_symbolic", "split_one_delay", "split_delay_name",
+           "characteristic_hopf_points"]
 
 
 def _refuse(cf, why):
@@ -155,9 +156,9 @@ def split_one_delay(cf, values: dict, delay: str | None = None, dps: int | None 
     """
     import mpmath
 
-    sp_ = split_symbolic(cf, delay)
+    tau, names, n_p, sigma, fns = _split_code(cf, delay)
     vals = []
-    for n in sp_.names:
+    for n in names:
         if n in values:
             vals.append(values[n])
         elif n in cf.defaults:
@@ -168,21 +169,37 @@ def split_one_delay(cf, values: dict, delay: str | None = None, dps: int | None 
     if extra:
         raise ValueError(f"unknown parameter(s) {sorted(extra)} for {cf.name or 'f'}; "
                          f"expected {list(cf.parameters)}")
-    fns = _mp_functions(cf, delay)
     with mpmath.workdps(30 if dps is None else int(dps) + 10):
         mv = [mpmath.mpmathify(v) for v in vals]
         ev = [mpmath.mpmathify(fn(*mv)) for fn in fns]
         sig = ev.pop()
         if abs(mpmath.im(sig)) > mpmath.mpf(10) ** (-12 if dps is None else -dps) \
                 * max(1, abs(sig)):
-            _refuse(cf, f"the delayed part carries exp(-i ({sp_.sigma}) {sp_.tau}) with a "
-                        f"complex shift here, so |Q| depends on {sp_.tau}")
+            _refuse(cf, f"the delayed part carries exp(-i ({sigma}) {tau}) with a "
+                        f"complex shift here, so |Q| depends on {tau}")
         sig = mpmath.re(sig)
         if dps is None:
             ev, sig = [complex(v) for v in ev], float(sig)
         else:
             ev, sig = [+v for v in ev], +sig
-    return ev[:len(sp_.p)], ev[len(sp_.p):], sig
+    return ev[:n_p], ev[n_p:], sig
+
+
+def _split_code(cf, delay):
+    """``(delay name, other names, len(P), sigma text, mpmath functions of P, Q, sigma)``:
+    from a cached function's entry (``cf.one_delay_code``, no sympy when warm), else from
+    :func:`split_symbolic`; ``ValueError`` if ``cf`` is not of the form."""
+    code = getattr(cf, "one_delay_code", None)
+    if code is not None:
+        return code(delay)
+    s = split_symbolic(cf, delay)
+    return s.tau.name, s.names, len(s.p), str(s.sigma), _mp_functions(cf, delay)
+
+
+def split_delay_name(cf, delay: str | None = None) -> str:
+    """The name of the one delay of ``cf`` (see :func:`split_one_delay`); ``ValueError`` if
+    ``cf`` is not of the one-delay form."""
+    return _split_code(cf, delay)[0]
 
 
 def _mp_functions(cf, delay):

@@ -58,7 +58,8 @@ def source_key() -> str:
     core = here.parent.parent
     paths = [here / n for n in _SOURCES] + sorted((core / "symbolic").glob("*.py")) + \
         [core / n for n in ("characteristic.py", "characteristic_cache.py",
-                            "characteristic_dparam.py", "_compiled.py", "_cache.py")]
+                            "characteristic_dparam.py", "characteristic_split.py",
+                            "roots/one_delay.py", "_compiled.py", "_cache.py")]
     return _cache.source_hash(paths, "sympy " + _cache.sympy_version())
 
 
