@@ -27,9 +27,10 @@ from typing import Callable
 from . import _cache
 from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
                         load_numpy_functions)
-from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol, lambdify_function
+from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol
 from .characteristic_dparam import (MAX_EXPRESSION, dparam_functions, dparam_table,
-                                    expression_parser, round_trips)
+                                    expression_parser, mp_lam_derivative, mpmath_functions,
+                                    round_trips)
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
 
@@ -289,6 +290,10 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         return (f"CharacteristicFunction({self.name!r}, parameters={list(self.parameters)}, "
                 f"delays={self._record['delays']}, neutral_roots=[{nr}])")
 
+    def mp_lam_derivative(self, j: int):
+        """``d^j f/dlam^j`` in mpmath, from the cache (:mod:`ddecont.characteristic_dparam`)."""
+        return mp_lam_derivative(self, self._entry, j)
+
     def one_delay_code(self, delay: str | None = None):
         """The one-delay split's numerics from the cache (:mod:`ddecont.characteristic_split`)."""
         from .characteristic_split import memo_one_delay_code
@@ -300,48 +305,6 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         from .characteristic_shift import NumericShift
 
         return NumericShift(self, name)
-
-
-def _mp_expected(parameters, n_neutral: int) -> dict:
-    n = len(parameters)
-    return {"f": n + 1, "dlam": n + 1, **{f"dp_{i}": n + 1 for i in range(n)},
-            **{f"neutral_{i}": n for i in range(n_neutral)}}
-
-
-def mpmath_functions(cf, entry) -> dict:
-    """The mpmath functions of a compiled ``cf`` (see ``_mp_functions``); ``entry`` is
-    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored)."""
-    from ._compiled import load_mpmath_functions
-
-    n_neutral = len(cf.neutral_root_labels)
-    expected = _mp_expected(cf.parameters, n_neutral)
-    name = None if entry is None else entry[0] + "|mpmath"
-    rec = None if entry is None else _cache.load(name, entry[1])
-    if rec is not None:
-        try:
-            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
-                    and rec["kind"] == "characteristic-mpmath"
-                    and rec["parameters"] == list(cf.parameters)):
-                raise GeneratedCodeError("malformed record")
-            return load_mpmath_functions(rec["code"], expected)
-        except GeneratedCodeError as exc:
-            _cache.discard(name, entry[1], str(exc))
-    from .symbolic.codegen import numpy_source
-
-    sym = cf._symbolic
-    args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
-    table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
-    table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
-    table.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
-    rec = {"kind": "characteristic-mpmath", "parameters": list(cf.parameters),
-           "code": numpy_source(table, "mpmath")}
-    try:
-        fns = load_mpmath_functions(rec["code"], expected)
-    except GeneratedCodeError:  # outside the whitelist: lambdified as the sympy side does
-        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table.items()}
-    if entry is not None:
-        _cache.store(name, entry[1], rec)
-    return fns
 
 
 def _loaded(fn):

@@ -1,4 +1,4 @@
-"""Parameter derivatives of a cached characteristic function, as a cache entry of their own.
+"""Derivatives of a cached characteristic function, each kind a cache entry of its own.
 
 ``df/dp_i`` and ``d^2 f/(dlam dp_i)`` for every parameter are what continuation and Hopf
 curves need; one-point stability never uses them.  Differentiating and printing them is
@@ -9,7 +9,13 @@ the parsed expression, into the entry ``<name>|dparam`` (:func:`dparam_functions
 parsed and the original expression being the same tree, the code is printed exactly as it
 would have been at the cold derivation: the values are the same, bit for bit.
 
-The entry is untrusted like every other: its numpy source goes through
+Two more kinds of the same form, both printed for mpmath and loaded by
+:func:`ddecont._compiled.load_mpmath_functions`: ``<name>|mpmath`` (:func:`mpmath_functions`:
+``f``, ``df/dlam``, ``df/dp_i`` and the neutral roots, for high-precision refinement) and
+``<name>|mp-dlam:<j>`` (:func:`mp_lam_derivative`: ``d^j f/dlam^j``, for root
+multiplicities, :func:`ddecont.verify.root_multiplicity`).
+
+Every entry is untrusted like every other: its numpy source goes through
 :func:`ddecont._compiled.load_numpy_functions` (the AST whitelist); a refused entry gives one
 warning line and is re-derived.
 """
@@ -20,9 +26,10 @@ import re
 
 from . import _cache
 from ._compiled import GeneratedCodeError, load_numpy_functions
-from .characteristic_symbols import lam_symbol
+from .characteristic_symbols import lam_symbol, lambdify_function
 
-__all__ = ["dparam_table", "dparam_functions", "expression_parser", "round_trips"]
+__all__ = ["dparam_table", "dparam_functions", "expression_parser", "round_trips",
+           "mp_lam_derivative", "mpmath_functions"]
 
 #: Longest expression string the parser accepts from a record.
 MAX_EXPRESSION = 2_000_000
@@ -101,6 +108,86 @@ def dparam_functions(cf, entry) -> dict:
     rec = {"kind": "characteristic-dparam", "parameters": list(cf.parameters),
            "code": numpy_source(dparam_table(cf._symbolic))}
     fns = load_numpy_functions(rec["code"], expected, argument_exponents=True)
+    if entry is not None:
+        _cache.store(name, entry[1], rec)
+    return fns
+
+
+def mp_lam_derivative(cf, entry, j: int):
+    """``d^j f/dlam^j`` of a compiled ``cf`` as an mpmath function of ``(lam, *parameters)``:
+    the entry ``<name>|mp-dlam:<j>`` (printed as ``lambdify(..., "mpmath")`` prints it, no
+    CSE, as :func:`ddecont.verify.root_multiplicity` lambdifies), else derived from
+    ``cf.expr`` and stored; code outside the whitelist is lambdified and not stored."""
+    from ._compiled import load_mpmath_functions
+
+    expected = {"d": len(cf.parameters) + 1}
+    name = None if entry is None else f"{entry[0]}|mp-dlam:{int(j)}"
+    rec = None if entry is None else _cache.load(name, entry[1])
+    if rec is not None:
+        try:
+            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
+                    and rec["kind"] == "characteristic-mp-dlam"
+                    and rec["parameters"] == list(cf.parameters)
+                    and isinstance(rec["code"], str)):
+                raise GeneratedCodeError("malformed record")
+            return load_mpmath_functions(rec["code"], expected)["d"]
+        except GeneratedCodeError as exc:
+            _cache.discard(name, entry[1], str(exc))
+    import sympy as sp
+
+    from .symbolic.codegen import function_source
+
+    by_name = {s.name: s for s in cf.expr.free_symbols}
+    syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
+    expr = sp.diff(cf.expr, cf.lam, j)
+    rec = {"kind": "characteristic-mp-dlam", "parameters": list(cf.parameters),
+           "code": function_source("d", (cf.lam, *syms), expr, False, "mpmath")}
+    try:
+        fn = load_mpmath_functions(rec["code"], expected)["d"]
+    except GeneratedCodeError:
+        return sp.lambdify((cf.lam, *syms), expr, modules="mpmath")
+    if entry is not None:
+        _cache.store(name, entry[1], rec)
+    return fn
+
+
+def _mp_expected(parameters, n_neutral: int) -> dict:
+    n = len(parameters)
+    return {"f": n + 1, "dlam": n + 1, **{f"dp_{i}": n + 1 for i in range(n)},
+            **{f"neutral_{i}": n for i in range(n_neutral)}}
+
+
+def mpmath_functions(cf, entry) -> dict:
+    """The mpmath functions of a compiled ``cf`` (see ``_mp_functions``); ``entry`` is
+    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored)."""
+    from ._compiled import load_mpmath_functions
+
+    n_neutral = len(cf.neutral_root_labels)
+    expected = _mp_expected(cf.parameters, n_neutral)
+    name = None if entry is None else entry[0] + "|mpmath"
+    rec = None if entry is None else _cache.load(name, entry[1])
+    if rec is not None:
+        try:
+            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
+                    and rec["kind"] == "characteristic-mpmath"
+                    and rec["parameters"] == list(cf.parameters)):
+                raise GeneratedCodeError("malformed record")
+            return load_mpmath_functions(rec["code"], expected)
+        except GeneratedCodeError as exc:
+            _cache.discard(name, entry[1], str(exc))
+    from .symbolic.codegen import numpy_source
+
+    sym = cf._symbolic
+    args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
+    table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
+    table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
+    table.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
+    rec = {"kind": "characteristic-mpmath", "parameters": list(cf.parameters),
+           "code": numpy_source(table, "mpmath")}
+    try:
+        fns = load_mpmath_functions(rec["code"], expected)
+    except GeneratedCodeError:  # outside the whitelist: lambdified as the sympy side does
+        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table.items()}
     if entry is not None:
         _cache.store(name, entry[1], rec)
     return fns

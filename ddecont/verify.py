@@ -133,8 +133,12 @@ class Multiplicity:
 
 def _mp_derivative(cf, j):
     """``d^j f / dlam^j`` lambdified to mpmath, built once per ``cf`` and ``j``
-    (:func:`ddecont.characteristic.derived_function`, the one derived-function cache)."""
+    (:func:`ddecont.characteristic.derived_function`, the one derived-function cache); a
+    cached function's comes from its cache entry (``cf.mp_lam_derivative``: no sympy warm)."""
     def build():
+        cached = getattr(cf, "mp_lam_derivative", None)
+        if cached is not None:
+            return cached(j)
         import sympy as sp  # only here: a warm float-only caller of this module needs none
 
         by_name = {s.name: s for s in cf.expr.free_symbols}

@@ -159,3 +159,61 @@ def test_numeric_shift_of_two_delays_is_the_closed_form(cache):
                                    rtol=1e-15)
         rho = abs(x) + a * np.exp(-x * t1) + b * np.exp(-x * t2)
         assert rho <= sh.modulus_bound(p) <= rho * (1 + 1e-6) + 1e-9
+
+
+# ---------------------------------------------------------------- d^j f/dlam^j in mpmath
+MP_DLAM = "model/characteristic|mp-dlam:"
+
+
+def _mp_dlam_values(model):
+    import mpmath
+
+    from ddecont.verify import _mp_derivative
+
+    cf = model.derive().cf
+    with mpmath.workdps(40):
+        lam = mpmath.mpc("0.3", "1.1")
+        vals = [mpmath.mpf(x) for x in ("1.25", "0.5", "1", "1", "2")]
+        return [_mp_derivative(cf, j)(lam, *vals) for j in range(4)]
+
+
+def test_mp_lam_derivatives_warm_equal_cold_and_the_closed_form(cache, monkeypatch):
+    """d^j f/dlam^j = [j = 0] lam + [j = 1] + a (-t1)^j e^{-lam t1} + b (-t2)^j e^{-lam t2}."""
+    import mpmath
+    import sympy
+
+    cold = _mp_dlam_values(DDEModel.from_toml(TWO))
+    assert len([p for p in cache.iterdir() if p.name.startswith(_cache._slug(MP_DLAM))]) == 4
+
+    def refuse(*a, **k):
+        raise AssertionError("sympy work on a warm path")
+
+    monkeypatch.setattr(sympy, "diff", refuse)
+    monkeypatch.setattr(sympy, "lambdify", refuse)
+    warm = _mp_dlam_values(DDEModel.from_toml(TWO))
+    assert warm == cold
+    with mpmath.workdps(40):
+        lam, a, b = mpmath.mpc("0.3", "1.1"), mpmath.mpf("1.25"), mpmath.mpf("0.5")
+        for j, v in enumerate(warm):
+            ref = (lam if j == 0 else 1 if j == 1 else 0) + a * (-1) ** j * mpmath.exp(-lam) \
+                + b * (-2) ** j * mpmath.exp(-2 * lam)
+            assert abs(v - ref) < mpmath.mpf(10) ** -37
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_hostile_mp_dlam_entry_is_detected_and_rederived(cache, tmp_path, capsys, case):
+    marker = tmp_path / "MARKER"
+    cold = _mp_dlam_values(DDEModel.from_toml(TWO))
+    (path,) = [p for p in cache.iterdir() if p.name.startswith(_cache._slug(MP_DLAM + "2"))]
+    if CASES[case] is None:
+        path.write_text(path.read_text()[:100])
+    else:
+        mutate, rehash = CASES[case]
+        rewrite_entry(path, mutate(marker), rehash)
+    capsys.readouterr()
+    again = _mp_dlam_values(DDEModel.from_toml(TWO))
+    err = capsys.readouterr().err
+    assert not marker.exists() and again == cold
+    assert err.count("\n") == 1 and "derivation cache" in err and "re-deriving" in err, err
+    _mp_dlam_values(DDEModel.from_toml(TWO))
+    assert capsys.readouterr().err == ""

@@ -53,26 +53,44 @@ _DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 def equilibrium_equations(model) -> MpEquations | None:
     """``F(x_eq; p) = 0`` (the right-hand sides at a constant state) in mpmath, with its
-    sympy gradient, for a model whose equilibrium is solved numerically (else ``None``)."""
+    sympy gradient, for a model whose equilibrium is solved numerically (else ``None``).
+
+    The functions are the model file's cache entry ``model/equilibrium-mp``
+    (:func:`~ddecont.models.function_cache.cached_functions`: printed as
+    ``lambdify(..., "mpmath")`` prints them, so warm and cold evaluate alike, and no
+    sympy is imported when warm)."""
     d = model.derive()
     if d.equilibrium_kind == "symbolic":
         return None
+    names = list(d.equilibrium_names) + list(model.parameters)
 
     def build():
-        import sympy as sp  # only for a numeric equilibrium: a symbolic one needs no sympy
+        import sympy as sp  # only on a cold path
 
         cur, delayed, rhs = model.state_symbols()
         xs = [sp.Symbol(n) for n in d.equilibrium_names]
         sub = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
         eqs = [r.xreplace(sub).xreplace(dict(zip(cur, xs))) for r in rhs]
-        names = list(d.equilibrium_names) + list(model.parameters)
         syms = xs + [sp.Symbol(p) for p in model.parameters]
-        fn = sp.lambdify(syms, eqs, "mpmath")
-        grads = {n: sp.lambdify(syms, [sp.diff(e, s) for e in eqs], "mpmath")
-                 for n, s in zip(names, syms)}
-        return names, fn, grads
+        table = {"F": (syms, eqs)}
+        table.update({f"dF_{i}": (syms, [sp.diff(e, s) for e in eqs])
+                      for i, s in enumerate(syms)})
+        return {"names": names}, table
 
-    names, fn, grads = model.memo("mp_equilibrium_equations", build)
+    def expected(meta):
+        from .function_cache import need
+
+        need(meta == {"names": names}, "names")
+        return {"F": len(names), **{f"dF_{i}": len(names) for i in range(len(names))}}
+
+    def cached():
+        from .function_cache import cached_functions
+
+        fns = cached_functions(model, "model/equilibrium-mp", __file__, build, expected,
+                               lists=True, modules="mpmath")[1]
+        return fns["F"], {n: fns[f"dF_{i}"] for i, n in enumerate(names)}
+
+    fn, grads = model.memo("mp_equilibrium_equations", cached)
 
     def args(v):
         return [v[n] for n in names]
