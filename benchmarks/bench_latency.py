@@ -24,6 +24,11 @@ analyses of issue 13's "answers in a fraction of a second" on model files, warm:
 (``points``) on the two-delay box [-4, 4]^2, a Hopf normal form, and periodic orbits (20
 steps); they have no "wanted" figure (shown as ``-``).  ``model-usage-error`` is ``curve hopf
 --model FILE`` without ``--free``: it must fail (exit 2) before loading anything.
+``model-ivlev`` is one point of a numerically solved equilibrium (three delays), warm;
+``model-cold-ivlev`` and ``model-cold-nicholson`` the first run of a user (no cache: the
+whole derivation); ``model-hopf-delay-free`` Hopf curves with the one delay free (the
+one-delay split, Hutchinson in (tau, r)); ``model-points-numeric`` special points of a
+numerically solved equilibrium (Ivlev in (tau1, tau2)).
 
 Byte-code: ``PYTHONDONTWRITEBYTECODE`` is removed from the commands' environment (so the
 warm-up run writes ``__pycache__`` as an installed package has it) unless
@@ -67,12 +72,22 @@ COMMANDS = {
     "model-orbits": ["model", "orbits", "{models}/hutchinson.toml", "--free", "tau", "--range",
                      "tau", "1.4", "2.2", "--max-steps", "20", "--json"],
     "model-usage-error": ["curve", "hopf", "--model", "{models}/two_delays.toml", "--json"],
+    "model-ivlev": ["model", "stability", "{models}/ivlev_predator_prey.toml", "--json"],
+    "model-cold-ivlev": ["model", "stability", "{models}/ivlev_predator_prey.toml", "--json"],
+    "model-cold-nicholson": ["model", "stability", "{models}/nicholson.toml", "--json"],
+    "model-hopf-delay-free": ["curve", "hopf", "--model", "{models}/hutchinson.toml", "--free",
+                              "tau", "r", "--range", "tau", "0.5", "3", "--range", "r", "0.5",
+                              "2", "--json"],
+    "model-points-numeric": ["points", "--model", "{models}/ivlev_predator_prey.toml", "--free",
+                             "tau1", "tau2", "--range", "tau1", "0.1", "5", "--range", "tau2",
+                             "0.1", "5", "--json"],
 }
 WANTED = {"version": 0.15, "help": 0.15, "ring": 0.3, "rotating": 0.3, "diagram": 5.0,
           "model-hutchinson": 0.3, "model-two-delays": 0.3, "model-meanfield": 0.3,
           "model-cold": 0.3}
 #: Extra environment of a command.
-ENV = {"model-cold": {"DDECONT_NO_CACHE": "1"}}
+ENV = {"model-cold": {"DDECONT_NO_CACHE": "1"}, "model-cold-ivlev": {"DDECONT_NO_CACHE": "1"},
+       "model-cold-nicholson": {"DDECONT_NO_CACHE": "1"}}
 #: Exit status a command is expected to end with (a usage error exits 2), if not 0.
 EXIT = {"model-usage-error": 2}
 MODELS = os.path.join(ROOT, "examples", "models")

@@ -373,12 +373,9 @@ class CharacteristicFunction(CoefficientMethods):
                 "delays": [str(d) for d in self.delays]}
 
     def shifted(self, name: str) -> "CharacteristicFunction":
-        """``g(mu; p, x) = f(mu + x; p)`` with the extra parameter ``x`` called ``name``.
-
-        The neutral roots become ``lam_n - x``.  It is evaluated from this function's
-        own numerics (:class:`~ddecont.characteristic_shift.NumericShift`); its sympy
-        form (:func:`~ddecont.characteristic_derived.shifted_symbolic`) is built on demand.
-        """
+        """``g(mu; p, x) = f(mu + x; p)`` (the extra parameter ``x`` called ``name``, the
+        neutral roots ``lam_n - x``) from this function's own numerics (see
+        :mod:`ddecont.characteristic_shift`; its sympy form is built on demand)."""
         from .characteristic_shift import NumericShift
 
         return NumericShift(self, name)

@@ -203,7 +203,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
 
     @cached_property
     def _dparam_functions(self) -> dict:
-        return dparam_functions(self, self._entry)
+        return dparam_functions(self, self._entry, lambda: self._symbolic)
 
     # ----------------------------------------------------------- mpmath, from their own entry
     @cached_property
@@ -211,7 +211,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         """``f``, ``df/dlam``, ``df/dp_i`` and the neutral roots as mpmath functions: entry
         ``<name>|mpmath`` (printed as ``lambdify(..., "mpmath", cse=True)`` prints each, so
         a warm and a cold function evaluate alike), built from the sympy side on a miss."""
-        return mpmath_functions(self, self._entry)
+        return mpmath_functions(self, self._entry, lambda: self._symbolic)
 
     @cached_property
     def _mp(self):

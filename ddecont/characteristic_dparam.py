@@ -79,10 +79,11 @@ def _expected(parameters) -> dict:
     return {f"{pre}_{i}": n + 1 for pre in ("dp", "dlam_dp") for i in range(n)}
 
 
-def dparam_functions(cf, entry) -> dict:
+def dparam_functions(cf, entry, symbolic) -> dict:
     """``{dp_i, dlam_dp_i: function}`` of a compiled ``cf``: from the entry
     ``<name>|dparam`` (``entry`` is ``(name, source)`` of ``cf``'s record, or ``None``: then
-    nothing is stored), else derived from ``cf._symbolic`` and stored.
+    nothing is stored), else derived from ``symbolic()`` (its sympy-backed function) and
+    stored.
 
     Raises
     ------
@@ -106,7 +107,7 @@ def dparam_functions(cf, entry) -> dict:
     from .symbolic.codegen import numpy_source
 
     rec = {"kind": "characteristic-dparam", "parameters": list(cf.parameters),
-           "code": numpy_source(dparam_table(cf._symbolic))}
+           "code": numpy_source(dparam_table(symbolic()))}
     fns = load_numpy_functions(rec["code"], expected, argument_exponents=True)
     if entry is not None:
         _cache.store(name, entry[1], rec)
@@ -157,9 +158,10 @@ def _mp_expected(parameters, n_neutral: int) -> dict:
             **{f"neutral_{i}": n for i in range(n_neutral)}}
 
 
-def mpmath_functions(cf, entry) -> dict:
+def mpmath_functions(cf, entry, symbolic) -> dict:
     """The mpmath functions of a compiled ``cf`` (see ``_mp_functions``); ``entry`` is
-    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored)."""
+    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored), ``symbolic()``
+    its sympy-backed function (for a miss)."""
     from ._compiled import load_mpmath_functions
 
     n_neutral = len(cf.neutral_root_labels)
@@ -177,7 +179,7 @@ def mpmath_functions(cf, entry) -> dict:
             _cache.discard(name, entry[1], str(exc))
     from .symbolic.codegen import numpy_source
 
-    sym = cf._symbolic
+    sym = symbolic()
     args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
     table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
     table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
