@@ -162,7 +162,14 @@ def derive(model) -> ModelDerivation:
 
 def _vanishes(model, exprs) -> bool:
     """Every expression simplifies to 0; when all default parameter values are positive,
-    the proof may assume positive parameters (``(c**(1/n))**n = c``)."""
+    the proof may assume positive parameters (``(c**(1/n))**n = c``).
+
+    An expression clearly non-zero at the default parameters (:func:`_clearly_nonzero`, 30
+    digits) is not 0 identically, whatever simplify would make of it: then no proof is
+    tried (a numeric starting guess, the usual case, costs no simplify)."""
+    point = {sp.Symbol(p): v for p, v in model.defaults.items()}
+    if any(_clearly_nonzero(sp.sympify(e), point) for e in exprs):
+        return False
     res = [_simplify(e) for e in exprs]
     if all(r == 0 for r in res):
         return True
