@@ -36,8 +36,7 @@ import numpy as np
 
 from ._validation import check_finite
 from .characteristic_coefficients import CoefficientMethods
-from .characteristic_derived import (SHIFT_PARAMETER, derived_function, shifted_function,
-                                     shifted_symbolic)
+from .characteristic_derived import SHIFT_PARAMETER, derived_function, shifted_function
 from .characteristic_symbols import NeutralRoot, exp_decomposition, lam_symbol, lambdify_function
 
 if TYPE_CHECKING:  # sympy and mpmath are imported where used: a warm cached path needs neither
@@ -374,12 +373,12 @@ class CharacteristicFunction(CoefficientMethods):
                 "delays": [str(d) for d in self.delays]}
 
     def shifted(self, name: str) -> "CharacteristicFunction":
-        """``g(mu; p, x) = f(mu + x; p)`` with the extra parameter ``x`` called ``name``.
+        """``g(mu; p, x) = f(mu + x; p)`` (the extra parameter ``x`` called ``name``, the
+        neutral roots ``lam_n - x``) from this function's own numerics (see
+        :mod:`ddecont.characteristic_shift`; its sympy form is built on demand)."""
+        from .characteristic_shift import NumericShift
 
-        The neutral roots become ``lam_n - x``.  (A cached function returns the
-        cached shifted function; see :mod:`ddecont.characteristic_cache`.)
-        """
-        return shifted_symbolic(self, name)
+        return NumericShift(self, name)
 
     @classmethod
     def from_string(cls, text: str, parameters: Sequence[str], **kw) -> "CharacteristicFunction":

@@ -27,25 +27,26 @@ from typing import Callable
 from . import _cache
 from ._compiled import (GeneratedCodeError, LazyFunction, check_expression_text,
                         load_numpy_functions)
-from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol, lambdify_function
+from .characteristic import CharacteristicFunction, NeutralRoot, lam_symbol
+from .characteristic_dparam import (MAX_EXPRESSION, dparam_functions, dparam_table,
+                                    expression_parser, mp_lam_derivative, mpmath_functions,
+                                    round_trips)
 
 __all__ = ["CompiledCharacteristicFunction", "cached_characteristic", "characteristic_record"]
 
 _IDENT = re.compile(r"^(?!__)[A-Za-z_][A-Za-z0-9_]*$")
-#: Longest expression string accepted from a record.
-MAX_EXPRESSION = 2_000_000
 
 
-def _function_table(cf: CharacteristicFunction):
-    """``{name: (args, expr)}`` of every numeric callable, and the bound layout (or error)."""
+def _function_table(cf: CharacteristicFunction, dparam: bool = True):
+    """``{name: (args, expr)}`` of every numeric callable (the parameter derivatives only
+    with ``dparam``), and the bound layout (or error)."""
     import sympy as sp
 
     syms = cf.parameter_symbols
     args = (lam_symbol(),) + syms
     table = {"f": (args, cf.expr), "dlam": (args, cf.dlam_expr), "d2lam": (args, cf.d2lam_expr)}
-    for i, s in enumerate(syms):
-        table[f"dp_{i}"] = (args, cf.expr.diff(s))
-        table[f"dlam_dp_{i}"] = (args, cf.dlam_expr.diff(s))
+    if dparam:
+        table.update(dparam_table(cf))
     for i, nr in enumerate(cf.neutral_roots):
         table[f"neutral_{i}"] = (syms, sp.sympify(nr.value))
     try:
@@ -69,10 +70,15 @@ def _function_table(cf: CharacteristicFunction):
 
 
 def characteristic_record(cf: CharacteristicFunction) -> dict:
-    """The cache payload of ``cf``: expression strings and generated numpy source."""
+    """The cache payload of ``cf``: expression strings and generated numpy source.
+
+    The parameter derivatives are left to their own entry (``"dparam": "entry"``, see
+    :mod:`ddecont.characteristic_dparam`) when the expression string reads back exactly;
+    otherwise they are printed here (``"inline"``)."""
     from .symbolic.codegen import numpy_source
 
-    table, bound, poly = _function_table(cf)
+    separate = round_trips(cf)
+    table, bound, poly = _function_table(cf, dparam=not separate)
     try:
         delays = [str(d) for d in cf.delays]
     except ValueError:
@@ -83,14 +89,15 @@ def characteristic_record(cf: CharacteristicFunction) -> dict:
             "neutral": [{"value": str(n.value), "multiplicity": int(n.multiplicity),
                          "reason": str(n.reason)} for n in cf.neutral_roots],
             "delays": delays, "bound": bound, "polynomial": None if poly is None else len(poly),
-            "code": numpy_source(table)}
+            "dparam": "entry" if separate else "inline", "code": numpy_source(table)}
 
 
 def _expected(rec) -> dict:
     n = len(rec["parameters"])
     exp = {"f": n + 1, "dlam": n + 1, "d2lam": n + 1}
-    exp.update({f"dp_{i}": n + 1 for i in range(n)})
-    exp.update({f"dlam_dp_{i}": n + 1 for i in range(n)})
+    if rec["dparam"] == "inline":
+        exp.update({f"dp_{i}": n + 1 for i in range(n)})
+        exp.update({f"dlam_dp_{i}": n + 1 for i in range(n)})
     exp.update({f"neutral_{i}": n for i in range(len(rec["neutral"]))})
     exp.update({f"poly_{j}": n for j in range(rec["polynomial"] or 0)})
     b = rec["bound"]
@@ -132,6 +139,7 @@ def _check_record(rec) -> None:
          and all(type(m) is int and 1 <= m <= 1000 for m in b["delayed"]))), "bound")
     pn = rec.get("polynomial")
     need(pn is None or (type(pn) is int and 1 <= pn <= 1000), "polynomial")
+    need(rec.get("dparam") in ("entry", "inline"), "dparam")
     names = set(ps) | {"lam"}
     for text in [rec["expr"], *(n["value"] for n in nr), *rec["delays"]]:
         check_expression_text(text, names, max_length=MAX_EXPRESSION, symbolic_exponents=True)
@@ -147,14 +155,13 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     """
 
     def __init__(self, rec: dict, functions: dict, *, symbolic: CharacteristicFunction | None = None,
-                 shift: Callable | None = None, entry: tuple | None = None):
+                 entry: tuple | None = None):
         # the dataclass __init__ is bypassed on purpose: no sympy work here
         self.parameters = tuple(rec["parameters"])
         self.name = rec["name"]
         self.defaults = dict(rec["defaults"])
         self.real_coefficients = rec["real_coefficients"]
         self._record = rec
-        self._shift = shift
         self._entry = entry  # (name, source) of the cache entry, if any
         fn = functions
         d = self.__dict__
@@ -178,7 +185,14 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     def _derivatives(self, prefix: str, attr: str) -> dict:
         """``{parameter: function}`` of ``prefix_i`` (validated and compiled now); a piece
         the whitelist refuses is reported once, its entry dropped, and the sympy-backed
-        function's numerics are used instead."""
+        function's numerics are used instead.  Where the record leaves them to their own
+        entry (``"dparam": "entry"``), they come from :func:`dparam_functions`."""
+        if self._record["dparam"] == "entry":
+            try:
+                fns = self._dparam_functions
+            except GeneratedCodeError:  # printed outside the whitelist: sympy-backed
+                return getattr(self._symbolic, attr)
+            return {p: fns[f"{prefix}_{i}"] for i, p in enumerate(self.parameters)}
         try:
             return {p: _loaded(self._functions[f"{prefix}_{i}"])
                     for i, p in enumerate(self.parameters)}
@@ -187,13 +201,17 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
                 _cache.discard(*self._entry, str(exc), remove=True)
             return getattr(self._symbolic, attr)
 
+    @cached_property
+    def _dparam_functions(self) -> dict:
+        return dparam_functions(self, self._entry, lambda: self._symbolic)
+
     # ----------------------------------------------------------- mpmath, from their own entry
     @cached_property
     def _mp_functions(self) -> dict:
         """``f``, ``df/dlam``, ``df/dp_i`` and the neutral roots as mpmath functions: entry
         ``<name>|mpmath`` (printed as ``lambdify(..., "mpmath", cse=True)`` prints each, so
         a warm and a cold function evaluate alike), built from the sympy side on a miss."""
-        return mpmath_functions(self, self._entry)
+        return mpmath_functions(self, self._entry, lambda: self._symbolic)
 
     @cached_property
     def _mp(self):
@@ -224,23 +242,7 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
     @cached_property
     def _symbolic(self) -> CharacteristicFunction:
         """The sympy-backed function, from the record's strings via the safe parser."""
-        import sympy as sp
-
-        from .symbolic.grammar import parse_expression_safe
-
-        syms = {p: sp.Symbol(p) for p in self.parameters} | {"lam": lam_symbol()}
-        # internal parameters ("_re_shift") are not names of the grammar: parse them as aliases
-        alias = {p: f"ddecont_internal_{i}" for i, p in enumerate(self.parameters)
-                 if p.startswith("_")}
-        for p, a in alias.items():
-            syms[a] = syms.pop(p)
-        where = f"derivation cache entry {self.name!r}"
-
-        def parse(text):
-            for p, a in alias.items():
-                text = re.sub(rf"\b{re.escape(p)}\b", a, text)
-            return parse_expression_safe(text, syms, where=where, max_length=MAX_EXPRESSION)
-
+        parse = expression_parser(self.parameters, self.name)
         neutral = [NeutralRoot(parse(n["value"]), n["multiplicity"], n["reason"])
                    for n in self._record["neutral"]]
         return CharacteristicFunction(parse(self._record["expr"]), self.parameters, neutral,
@@ -288,52 +290,21 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         return (f"CharacteristicFunction({self.name!r}, parameters={list(self.parameters)}, "
                 f"delays={self._record['delays']}, neutral_roots=[{nr}])")
 
+    def mp_lam_derivative(self, j: int):
+        """``d^j f/dlam^j`` in mpmath, from the cache (:mod:`ddecont.characteristic_dparam`)."""
+        return mp_lam_derivative(self, self._entry, j)
+
+    def one_delay_code(self, delay: str | None = None):
+        """The one-delay split's numerics from the cache (:mod:`ddecont.characteristic_split`)."""
+        from .characteristic_split import memo_one_delay_code
+
+        return memo_one_delay_code(self, self._entry, delay)
+
     def shifted(self, name: str) -> CharacteristicFunction:
-        if self._shift is not None:
-            return self._shift(name)
-        return self._symbolic.shifted(name)
+        """``f(mu + x)`` evaluated from this function's loaded code (no entry of its own)."""
+        from .characteristic_shift import NumericShift
 
-
-def _mp_expected(parameters, n_neutral: int) -> dict:
-    n = len(parameters)
-    return {"f": n + 1, "dlam": n + 1, **{f"dp_{i}": n + 1 for i in range(n)},
-            **{f"neutral_{i}": n for i in range(n_neutral)}}
-
-
-def mpmath_functions(cf, entry) -> dict:
-    """The mpmath functions of a compiled ``cf`` (see ``_mp_functions``); ``entry`` is
-    ``(name, source)`` of its cache entry or ``None`` (then nothing is stored)."""
-    from ._compiled import load_mpmath_functions
-
-    n_neutral = len(cf.neutral_root_labels)
-    expected = _mp_expected(cf.parameters, n_neutral)
-    name = None if entry is None else entry[0] + "|mpmath"
-    rec = None if entry is None else _cache.load(name, entry[1])
-    if rec is not None:
-        try:
-            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
-                    and rec["kind"] == "characteristic-mpmath"
-                    and rec["parameters"] == list(cf.parameters)):
-                raise GeneratedCodeError("malformed record")
-            return load_mpmath_functions(rec["code"], expected)
-        except GeneratedCodeError as exc:
-            _cache.discard(name, entry[1], str(exc))
-    from .symbolic.codegen import numpy_source
-
-    sym = cf._symbolic
-    args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
-    table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
-    table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
-    table.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
-    rec = {"kind": "characteristic-mpmath", "parameters": list(cf.parameters),
-           "code": numpy_source(table, "mpmath")}
-    try:
-        fns = load_mpmath_functions(rec["code"], expected)
-    except GeneratedCodeError:  # outside the whitelist: lambdified as the sympy side does
-        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table.items()}
-    if entry is not None:
-        _cache.store(name, entry[1], rec)
-    return fns
+        return NumericShift(self, name)
 
 
 def _loaded(fn):
@@ -343,7 +314,8 @@ def _loaded(fn):
 def _from_record(rec, **kw) -> CompiledCharacteristicFunction:
     _check_record(rec)
     n = len(rec["parameters"])
-    lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)]
+    lazy = [f"{pre}_{i}" for pre in ("dp", "dlam_dp") for i in range(n)
+            if rec["dparam"] == "inline"]
     # parameter-dependent exponents ((p/p0)**n) are accepted: every caller passes floats,
     # complex numbers or arrays (CharacteristicFunction.param_values, the raw fast paths)
     fns = load_numpy_functions(rec["code"], _expected(rec), lazy=lazy, argument_exponents=True)
@@ -363,8 +335,9 @@ def cached_characteristic(name: str, source: str, build: Callable[[], Characteri
     build : callable
         Returns the sympy-backed :class:`CharacteristicFunction` (cold path).
     shifts : bool
-        Cache the shifted functions (:meth:`CharacteristicFunction.shifted`)
-        as entries of their own too.
+        Ignored (kept for callers): a shifted function
+        (:meth:`CharacteristicFunction.shifted`) is evaluated from this one's code
+        (:class:`~ddecont.characteristic_shift.NumericShift`) and has no entry of its own.
 
     Returns
     -------
@@ -372,12 +345,7 @@ def cached_characteristic(name: str, source: str, build: Callable[[], Characteri
         Or the built function itself where the cache is off.
     """
     holder: dict = {}
-
-    def shift(xname):
-        return cached_characteristic(f"{name}|shift:{xname}", source,
-                                     lambda: holder["cf"]._symbolic.shifted(xname), shifts=False)
-
-    kw = {"shift": shift if shifts else None, "entry": (name, source)}
+    kw = {"entry": (name, source)}
     rec = _cache.load(name, source)
     if rec is not None:
         try:

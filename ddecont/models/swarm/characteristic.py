@@ -57,8 +57,9 @@ def source_key() -> str:
     here = Path(__file__).parent
     core = here.parent.parent
     paths = [here / n for n in _SOURCES] + sorted((core / "symbolic").glob("*.py")) + \
-        [core / n for n in ("characteristic.py", "characteristic_cache.py", "_compiled.py",
-                            "_cache.py")]
+        [core / n for n in ("characteristic.py", "characteristic_cache.py",
+                            "characteristic_dparam.py", "characteristic_split.py",
+                            "roots/one_delay.py", "_compiled.py", "_cache.py")]
     return _cache.source_hash(paths, "sympy " + _cache.sympy_version())
 
 
