@@ -21,7 +21,6 @@ multiplicities must add up to the certified count.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
@@ -29,15 +28,13 @@ import numpy as np
 from .._result import JsonResult, float_or_nan
 from ..errors import RootCountError
 from .contours import Rectangle
+from .clusters import CLUSTER_BOX, resolve_cluster
 from .counting import count_zeros
-from .newton import newton
+from .moments import NEWTON_MAXIT, NEWTON_TOL, box_moments, hankel_roots, polish  # noqa: F401
 
 __all__ = ["RootResult", "find_roots", "rightmost"]
 
 _FRACTIONS = (0.5, 0.46, 0.54, 0.42, 0.58, 0.37, 0.63)
-#: Newton polish of a moment estimate: relative step tolerance and iteration limit.
-NEWTON_TOL = 4e-16
-NEWTON_MAXIT = 60
 
 
 class RootResult(JsonResult):
@@ -127,86 +124,48 @@ class _Counter:
         return res.count
 
 
-@lru_cache(maxsize=None)
-def _gauss_legendre(n: int):
-    """Gauss-Legendre nodes and weights on [-1, 1] (cached: computing them dominates small boxes)."""
-    x, w = np.polynomial.legendre.leggauss(n)
-    x.setflags(write=False)
-    w.setflags(write=False)
-    return x, w
+def _box_roots(f, df, box, N, counter, problems):
+    """Roots of one box with certified count ``N``, or None to ask for a split.
 
-
-def _moments(f, df, box, nmom, counter, tol=1e-11):
-    """Normalised moments (1) by Gauss-Legendre quadrature on the 4 sides."""
-    c = box.center
-    r = max(box.half_widths)
-    prev = None
-    for n in (32, 64, 128, 256, 512, 1024):
-        x, w = _gauss_legendre(n)
-        s = np.zeros(nmom, dtype=complex)
-        for piece in box.pieces:
-            z = piece.point((x + 1) / 2)
-            dz = piece.tangent((x + 1) / 2) * (w / 2)
-            g = df(z) / f(z)
-            counter.evaluations += n
-            u = (z - c) / r
-            s += (u[None, :] ** np.arange(nmom)[:, None] * (g * dz)[None, :]).sum(axis=1)
-        s /= 2j * np.pi
-        if prev is not None and np.max(np.abs(s - prev)) < tol * max(1.0, np.max(np.abs(s))):
-            return s, c, r
-        prev = s
-    return None, c, r
-
-
-def _polish(f, df, z, m):
-    """Newton (:func:`~ddecont.roots.newton.newton`, step ``m f / f'``) from a moment estimate.
-
-    ``None`` when ``f`` or ``f'`` is not finite or ``f'`` vanishes on the way; an iterate
-    whose step stalls above the tolerance (rounding level near a multiple root) is kept:
-    the caller checks it stays in its box, and its residual is reported.
+    A zero the moments call ``k``-fold (``k >= 2``) is checked by
+    :func:`~ddecont.roots.clusters.resolve_cluster`; a cluster it cannot resolve is left
+    out and described in ``problems``.
     """
-    res = newton(lambda w: complex(f(np.array([w]))[0]), lambda w: complex(df(np.array([w]))[0]),
-                 z, multiplicity=m, tol=NEWTON_TOL, maxit=NEWTON_MAXIT)
-    return res.root if res.status in ("converged", "max-iterations") else None
-
-
-def _box_roots(f, df, box, N, counter):
-    """Roots of one box with certified count ``N``, or None to ask for a split."""
-    s, c, r = _moments(f, df, box, 2 * N, counter)
+    s, c, r, _ = box_moments(f, df, box, 2 * N, counter)
     if s is None or abs(s[0] - N) > 1e-6:
         return None
-    import scipy.linalg  # imported here: the warm stability path does not need it
-
-    H0 = scipy.linalg.hankel(s[:N], s[N - 1:2 * N - 1])
-    sv = scipy.linalg.svdvals(H0)
-    rel = sv / sv[0]
-    n = int(np.sum(rel > 1e-8))
-    if n < N and rel[n - 1] < 1e-4:  # no clear gap between kept and dropped values
+    got = hankel_roots(s, N)
+    if got is None:
         return None
-    H0n = scipy.linalg.hankel(s[:n], s[n - 1:2 * n - 1])
-    H1n = scipy.linalg.hankel(s[1:n + 1], s[n:2 * n])
-    u = scipy.linalg.eigvals(H1n, H0n)
-    if not np.all(np.isfinite(u)):
-        return None
-    V = u[None, :] ** np.arange(n)[:, None]
-    m = np.linalg.solve(V, s[:n])
-    mi = np.rint(m.real).astype(int)
-    if np.any(np.abs(m - mi) > 0.1) or np.any(mi < 1) or mi.sum() != N:
-        return None
+    u, mi = got
     zs = c + r * u
-    out = []
-    for z, k in zip(zs, mi):
-        zp = _polish(f, df, complex(z), int(k))
+    out, mine, reps = [], [], []
+    for i, (z, k) in enumerate(zip(zs, mi)):
+        if k > 1:
+            others = np.delete(zs, i)
+            h = min(CLUSTER_BOX * r, 0.3 * np.min(np.abs(others - z))) if others.size else \
+                CLUSTER_BOX * r
+            roots, problem = resolve_cluster(f, df, complex(z), int(k), h, counter)
+            if problem:
+                mine.append(problem)
+            elif not all(box.contains(w) for w, _ in roots):
+                return None
+            out.extend(roots)
+            reps.append(complex(z))  # its zeros are certified apart by resolve_cluster
+            continue
+        zp = polish(f, df, complex(z), 1)
         counter.evaluations += 2
         if zp is None or not box.contains(zp) or abs(zp - z) > 0.1 * r:
             return None
-        out.append((zp, int(k)))
-    zz = np.array([z for z, _ in out])
+        out.append((zp, 1))
+        reps.append(zp)
+    zz = np.array(reps)
     if zz.size > 1:
         d = np.abs(zz[:, None] - zz[None, :])
         np.fill_diagonal(d, np.inf)
         if np.min(d) < 1e-10 * r:
             return None
+    problems.extend(mine)
     return out
 
 
@@ -260,7 +219,7 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
         if N == 0:
             continue
         if N <= max_per_box:
-            got = _box_roots(f, df, box, N, counter)
+            got = _box_roots(f, df, box, N, counter, problems)
             if got is not None:
                 found.extend(got)
                 continue
