@@ -136,3 +136,31 @@ def test_unresolvable_pair_is_not_reported_as_double():
     else:
         assert "not resolved" in res.message and len(res) == 2
         _close(res.roots, _in_box(G_ROOTS), 1e-12)
+
+
+@pytest.mark.parametrize("expanded", [False, True])
+@pytest.mark.parametrize("c", [1e-11, -1e-11])
+def test_pair_across_the_first_cut(c, expanded):
+    """``(lam + a)^2 - c e^{-lam T}`` (two variables, two delays ``T = tau1 + tau2``; the
+    strip rectangle of tests/test_spectral_strip.py): the pair ``-a +- sqrt(c)`` (``c < 0``:
+    ``+- 3.2e-6 i``, straddling the cut ``Im lam = 0`` of the symmetric rectangle, where
+    ``f`` is rounding-limited on the small boxes' sides where it is evaluated expanded,
+    ``lam^2 + 2 a lam + a^2 - c e^{-lam T}``, as a determinant is) against Lambert W,
+    ``lam = -a + (2/T) W_j(+- (T/2) sqrt(c) e^{a T / 2})`` at 40 digits."""
+    a, T = 0.5, 5.0
+    box = Rectangle(-6.03685, 14.2425, -20.2794, 20.2794)
+    if expanded:
+        f = lambda z: z * z + 2 * a * z + a * a - c * np.exp(-z * T)  # noqa: E731
+    else:
+        f = lambda z: (z + a) ** 2 - c * np.exp(-z * T)  # noqa: E731
+    res = find_roots(f, lambda z: 2 * (z + a) + c * T * np.exp(-z * T), box)
+    with mpmath.workdps(40):
+        q = mpmath.sqrt(mpmath.mpf(c)) * T / 2 * mpmath.exp(mpmath.mpf(a) * T / 2)
+        ref = np.array([complex(-a + 2 / T * mpmath.lambertw(sg * q, j))
+                        for sg in (1, -1) for j in range(-12, 12)])
+    ref = ref[box.contains(ref)]
+    assert res.status == "ok" and np.all(res.multiplicities == 1)
+    _close(res.roots, ref, 1e-9)
+    pair = res.roots[np.abs(res.roots + a) < 1e-3]
+    assert len(pair) == 2
+    _close(pair, ref[np.abs(ref + a) < 1e-3], 1e-12 + 1e-15 / np.sqrt(abs(c)))

@@ -34,9 +34,9 @@ import numpy as np
 
 from ..errors import RootCountError
 from .contours import Rectangle
-from .moments import RANK_TOL, box_moments, hankel_roots, polish
+from .moments import NOISE_FACTOR, NOISE_TOL, RANK_TOL, box_moments, hankel_roots, polish
 
-__all__ = ["resolve_cluster", "CLUSTER_BOX", "SHRINK", "FLOOR", "MAX_LEVELS", "NOISE_FACTOR"]
+__all__ = ["resolve_cluster", "CLUSTER_BOX", "SHRINK", "FLOOR", "MAX_LEVELS"]
 
 #: Half-width of the first square, relative to the scale of the box the candidate came from.
 CLUSTER_BOX = 1e-2
@@ -46,9 +46,6 @@ SHRINK = 1e-3
 #: Smallest half-width (times ``1 + |z|``) of a square.
 FLOOR = 1e-8
 MAX_LEVELS = 8
-#: Rank threshold relative to the moments' error estimate, and the largest error accepted.
-NOISE_FACTOR = 100.0
-MOMENT_TOL = 1e-6
 
 
 class _Noisy(Exception):
@@ -118,7 +115,7 @@ def _resolve(f, df, z, k, h, counter, level):
         raise _Problem(f"{k} zeros near {z:.12g}: no square of half-width {0.61 * h:.3g} to "
                        f"{3 * h:.3g} about it holds exactly {k} (counts {seen})")
     h = max(box.half_widths)
-    s, c, r, eta = box_moments(f, df, box, 2 * k, counter, tol=MOMENT_TOL,
+    s, c, r, eta = box_moments(f, df, box, 2 * k, counter, tol=NOISE_TOL,
                                orders=(16, 32, 64, 128, 256))
     if s is None or abs(s[0] - k) > 1e-3:
         raise _Noisy(f"{k} zeros within {h:.3g} of {z:.12g}: their moments are not accurate "

@@ -30,7 +30,8 @@ from ..errors import RootCountError
 from .contours import Rectangle
 from .clusters import CLUSTER_BOX, resolve_cluster
 from .counting import count_zeros
-from .moments import NEWTON_MAXIT, NEWTON_TOL, box_moments, hankel_roots, polish  # noqa: F401
+from .moments import (NEWTON_MAXIT, NEWTON_TOL, NOISE_FACTOR, NOISE_TOL,  # noqa: F401
+                      RANK_TOL, box_moments, hankel_roots, polish)
 
 __all__ = ["RootResult", "find_roots", "rightmost"]
 
@@ -131,10 +132,10 @@ def _box_roots(f, df, box, N, counter, problems):
     :func:`~ddecont.roots.clusters.resolve_cluster`; a cluster it cannot resolve is left
     out and described in ``problems``.
     """
-    s, c, r, _ = box_moments(f, df, box, 2 * N, counter)
-    if s is None or abs(s[0] - N) > 1e-6:
+    s, c, r, eta = box_moments(f, df, box, 2 * N, counter, noise_tol=NOISE_TOL)
+    if s is None or abs(s[0] - N) > max(1e-6, 10 * eta):
         return None
-    got = hankel_roots(s, N)
+    got = hankel_roots(s, N, max(RANK_TOL, NOISE_FACTOR * eta))
     if got is None:
         return None
     u, mi = got

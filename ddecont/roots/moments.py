@@ -22,12 +22,16 @@ import numpy as np
 from .newton import newton
 
 __all__ = ["gauss_legendre", "box_moments", "hankel_roots", "polish", "RANK_TOL", "GAP",
-           "NEWTON_TOL", "NEWTON_MAXIT"]
+           "NOISE_FACTOR", "NOISE_TOL", "NEWTON_TOL", "NEWTON_MAXIT"]
 
 #: Relative singular value of the Hankel matrix below which a direction is dropped, and the
 #: factor a kept value must exceed it by when some are dropped (a clear gap).
 RANK_TOL = 1e-8
 GAP = 1e4
+#: Moments whose error estimate ``eta`` is noise (rounding of ``f``): their rank threshold
+#: is ``max(RANK_TOL, NOISE_FACTOR eta)``, and the largest ``eta`` accepted.
+NOISE_FACTOR = 100.0
+NOISE_TOL = 1e-6
 #: Newton polish of a moment estimate: relative step tolerance and iteration limit.
 NEWTON_TOL = 4e-16
 NEWTON_MAXIT = 60
@@ -57,17 +61,22 @@ def _quadrature(f, df, box, nmom, n, counter):
     return s / (2j * np.pi)
 
 
-def box_moments(f, df, box, nmom, counter, tol=1e-11, orders=(32, 64, 128, 256, 512, 1024)):
+def box_moments(f, df, box, nmom, counter, tol=1e-11, orders=(32, 64, 128, 256, 512, 1024),
+                noise_tol=0.0):
     """Normalised moments (1) ``s_0 .. s_{nmom-1}``, quadrature orders doubled until two
     successive ones agree to ``tol max(1, max|s|)``.
 
+    Where ``f`` is evaluated with cancellation near a cluster of zeros, its rounding makes the
+    differences stop decreasing (a plateau: the last below ``noise_tol`` and above a tenth
+    of the one before, where converging quadrature shrinks them many-fold); the moments are
+    then returned with that error too (``noise_tol = 0``: never).
+
     Returns ``(s, c, r, eta)``: the moments (None if not converged), the box's centre and
-    scale, and ``eta``, the last relative difference (an estimate of their error: in a
-    small box about a cluster of zeros it is the rounding of ``f`` there).
+    scale, and ``eta``, the last relative difference (their error estimate).
     """
     c = box.center
     r = max(box.half_widths)
-    prev = None
+    prev, last = None, np.inf
     eta = np.inf
     for n in orders:
         s = _quadrature(f, df, box, nmom, n, counter)
@@ -75,8 +84,9 @@ def box_moments(f, df, box, nmom, counter, tol=1e-11, orders=(32, 64, 128, 256, 
             return None, c, r, np.inf
         if prev is not None:
             eta = float(np.max(np.abs(s - prev)) / max(1.0, np.max(np.abs(s))))
-            if eta < tol:
+            if eta < tol or (eta < noise_tol and eta > 0.1 * last):
                 return s, c, r, eta
+            last = eta
         prev = s
     return None, c, r, eta
 
