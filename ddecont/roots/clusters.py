@@ -164,8 +164,13 @@ def _one_point(f, df, zc, k, box, tol, counter, level):
         except _Noisy:
             pass  # the next square is noise-limited: this one's verdict stands
     zp = polish(f, df, zc, k)
-    counter.evaluations += 2
-    if zp is None or not box.contains(zp) or abs(zp - zc) > 0.1 * h:
-        raise _Problem(f"{k} zeros within {math.sqrt(tol) * h:.3g} of {zc:.12g}: Newton with "
-                       f"multiplicity {k} did not stay near them")
-    return [(zp, k)]
+    counter.evaluations += 3
+    cands = [zc] + ([zp] if zp is not None and box.contains(zp) and abs(zp - zc) <= 0.1 * h
+                    else [])
+    # near k zeros that are one point to rounding, |f| ~ dist^k: the smaller residual is
+    # the nearer (Newton with multiplicity k can wander along a pair at the noise level)
+    res = np.abs(f(np.array(cands, dtype=complex)))
+    if not np.any(np.isfinite(res)):
+        raise _Problem(f"{k} zeros within {math.sqrt(tol) * h:.3g} of {zc:.12g}: f is not "
+                       f"finite there")
+    return [(complex(cands[int(np.nanargmin(res))]), k)]

@@ -9,13 +9,22 @@ the zeros ``u_k`` (multiplicities ``m_k``) are the eigenvalues of the pencil
 ``H_1 - u H_0`` with the Hankel matrices ``H_0 = [s_{i+j}]``,
 ``H_1 = [s_{i+j+1}]`` of size ``n`` = number of distinct zeros (the numerical
 rank of the ``N x N`` Hankel matrix, ``N = s_0``); the ``m_k`` solve the
-Vandermonde system ``sum_k m_k u_k^p = s_p``, ``p < n``.  Moments are
-computed by Gauss-Legendre quadrature on each side, doubled until converged.
+Vandermonde system ``sum_k m_k u_k^p = s_p``, ``p < n``
+(:mod:`~ddecont.roots.moments`).  Moments are computed by Gauss-Legendre quadrature
+on each side, doubled until converged (or, where the rounding of ``f`` near close
+zeros stops them converging, until their differences level off below ``1e-6``; the
+rank threshold then grows with that error).
 
 A box whose count exceeds ``max_per_box``, whose moments do not converge, or
 whose Hankel matrix has no clear numerical rank is split (the cut is moved
-when a zero lies near it).  Each approximation is polished by Newton's method
-(``z -= m f / f'`` for multiplicity ``m``) and must stay in its box; the
+when a zero lies near it).  Each simple zero is polished by Newton's method and
+must stay in its box.  A zero the moments call ``k``-fold (``k >= 2``) is only a
+candidate: zeros closer than about ``1e-4`` of the box look like one.  It is checked
+by :func:`~ddecont.roots.clusters.resolve_cluster` in nested small squares about it
+(certified count ``k``, moments rescaled to the square), which returns the simple
+zeros it resolves or the ``k``-fold zero that stays one point down to the rounding
+of ``f``; a cluster it can resolve neither way is a problem (status
+``"incomplete"``, its radius in the message), never a multiple zero.  The
 multiplicities must add up to the certified count.
 """
 
@@ -147,6 +156,8 @@ def _box_roots(f, df, box, N, counter, problems):
             h = min(CLUSTER_BOX * r, 0.3 * np.min(np.abs(others - z))) if others.size else \
                 CLUSTER_BOX * r
             roots, problem = resolve_cluster(f, df, complex(z), int(k), h, counter)
+            if problem and box.distance(complex(z)) < 3.1 * h:
+                return None  # its squares reached outside the box: a split may help
             if problem:
                 mine.append(problem)
             elif not all(box.contains(w) for w, _ in roots):
@@ -194,14 +205,18 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     max_per_box : int
         Largest count handled by one moment computation.
     max_depth : int
-        Subdivision depth limit (a cluster narrower than ``2**-max_depth``
-        times the region is reported as one multiple zero).
+        Subdivision depth limit (a box still unresolved there is a problem).
 
     Returns
     -------
     RootResult
         ``status == "ok"`` when the located multiplicities add up to the
-        certified count; otherwise ``"incomplete"`` with a message.
+        certified count; otherwise ``"incomplete"`` with a message.  A
+        multiplicity ``k >= 2`` means ``k`` zeros certified in a small square
+        whose moments see one point at the accuracy ``f`` allows there
+        (:mod:`~ddecont.roots.clusters`): a genuine multiple zero, or zeros closer
+        than double precision can tell apart (about ``1e-8`` relative for two
+        zeros of an ``f`` evaluated with cancellation).
 
     Raises
     ------
