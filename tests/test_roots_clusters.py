@@ -164,3 +164,31 @@ def test_pair_across_the_first_cut(c, expanded):
     pair = res.roots[np.abs(res.roots + a) < 1e-3]
     assert len(pair) == 2
     _close(pair, ref[np.abs(ref + a) < 1e-3], 1e-12 + 1e-15 / np.sqrt(abs(c)))
+
+
+def test_branch_point_double_zero_is_noted_with_its_radius():
+    a, tau = 0.5, 1.0
+    b = np.exp(-a * tau - 1) / tau
+    res = find_roots(lambda z: z + a + b * np.exp(-z * tau),
+                     lambda z: 1 - b * tau * np.exp(-z * tau), BOX)
+    assert res.status == "ok"
+    assert "2 zeros within about" in res.message and "taken as one 2-fold zero" in res.message
+
+
+def test_swarm_mean_field_double_zeros_at_the_translation_bifurcation():
+    """``f = g^2 / m^2``, ``g = m lam^2 - alpha lam + a - a e^{-lam tau}``, with the neutral
+    ``lam = 0`` (twice) divided out; at ``a tau = alpha`` ``g'(0) = 0``, so ``lam = 0`` stays
+    a double zero of the deflated function.  Every zero double; each checked against
+    ``mpmath.findroot`` on ``g`` at 30 digits."""
+    from ddecont.models.file import DDEModel
+    from ddecont.roots.locate import rightmost
+
+    d = DDEModel.from_toml("examples/models/swarm_meanfield.toml").derive()
+    res = rightmost(d.cf, n=6, params=d.point({"tau": 1.0}))
+    assert res.status == "ok" and len(res) == 6
+    assert np.all(res.multiplicities == 2)
+    assert abs(res.roots[0]) < 1e-6
+    with mpmath.workdps(30):
+        for z in res.roots[1:]:
+            w = mpmath.findroot(lambda x: x * x - x + 1 - mpmath.exp(-x), mpmath.mpc(z))
+            assert abs(complex(w) - z) < 1e-7 * (1 + abs(z))

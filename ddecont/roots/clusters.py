@@ -17,11 +17,12 @@ only a *candidate*, checked by :func:`resolve_cluster`:
    checked again the same way (at most ``MAX_LEVELS`` nested squares);
 4. one point again: the square shrinks by ``SHRINK`` and step 2 repeats, until the
    moments are noise-limited (threshold above ``RANK_TOL``), the square is below
-   ``FLOOR (1 + |z|)``, or the next square's moments are too noisy to decide.  Then the
-   ``k`` zeros are reported as one ``k``-fold zero: they lie within about
-   ``sqrt(threshold) h`` of it, which at double precision cannot be told from a
-   multiple zero (a pair closer than about ``sqrt(eps)`` relative, evaluated with
-   cancellation, is indistinguishable from a double zero);
+   ``FLOOR (1 + |z|)``, or the next square is too noisy (moments not accurate, or no
+   count certified there).  Then the ``k`` zeros are reported as one ``k``-fold zero:
+   they lie within about ``sqrt(threshold) h`` of it, which at double precision cannot
+   be told from a multiple zero (a pair closer than about ``sqrt(eps)`` relative,
+   evaluated with cancellation, is indistinguishable from a double zero).  Where noise
+   stopped the descent a note says so, with that radius;
 5. anything else (count not ``k``, no clear rank, Newton not converging) is a problem
    reported with the cluster's radius, never a multiple zero.
 """
@@ -73,7 +74,7 @@ def _certified_square(z, k, h, counter, sizes=(1.0, 1.37, 0.61, 3.0)):
     return None, seen
 
 
-def resolve_cluster(f, df, z, k, h, counter, level=0):
+def resolve_cluster(f, df, z, k, h, counter):
     """The zeros of a candidate ``k``-fold zero near ``z`` (module docstring).
 
     Parameters
@@ -96,23 +97,26 @@ def resolve_cluster(f, df, z, k, h, counter, level=0):
         Zeros with multiplicities adding up to ``k``; empty on a problem.
     problem : str
         Empty when resolved.
+    notes : list of (complex, int, float)
+        For each multiple zero kept because ``f`` is at its rounding level on smaller
+        squares: the zero, its multiplicity and the radius its zeros lie within.
     """
+    notes = []
     try:
-        return _resolve(f, df, complex(z), int(k), float(h), counter, level), ""
-    except _Noisy as err:
-        return [], str(err)
-    except _Problem as err:
-        return [], str(err)
+        return _resolve(f, df, complex(z), int(k), float(h), counter, 0, notes), "", notes
+    except (_Noisy, _Problem) as err:
+        return [], str(err), []
 
 
 class _Problem(Exception):
     """A cluster that could not be resolved (the message says why, with its radius)."""
 
 
-def _resolve(f, df, z, k, h, counter, level):
+def _resolve(f, df, z, k, h, counter, level, notes):
     box, seen = _certified_square(z, k, h, counter)
     if box is None:
-        raise _Problem(f"{k} zeros near {z:.12g}: no square of half-width {0.61 * h:.3g} to "
+        kind = _Noisy if all(c is None for c in seen) else _Problem
+        raise kind(f"{k} zeros near {z:.12g}: no square of half-width {0.61 * h:.3g} to "
                        f"{3 * h:.3g} about it holds exactly {k} (counts {seen})")
     h = max(box.half_widths)
     s, c, r, eta = box_moments(f, df, box, 2 * k, counter, tol=NOISE_TOL,
@@ -127,14 +131,14 @@ def _resolve(f, df, z, k, h, counter, level):
                        f"precision (the rank of their moments is not clear)")
     u, mi = got
     if u.size == 1:
-        return _one_point(f, df, c + r * complex(u[0]), k, box, tol, counter, level)
+        return _one_point(f, df, c + r * complex(u[0]), k, box, tol, counter, level, notes)
     est = c + r * u
     out = []
     for i, (w, m) in enumerate(zip(est, mi)):
         d = np.min(np.abs(np.delete(est, i) - w))
         q = min(d / 3, h)
         if m > 1:
-            out.extend(_resolve(f, df, complex(w), int(m), q, counter, level + 1))
+            out.extend(_resolve(f, df, complex(w), int(m), q, counter, level + 1, notes))
             continue
         zp = polish(f, df, complex(w), 1)
         counter.evaluations += 2
@@ -152,17 +156,18 @@ def _resolve(f, df, z, k, h, counter, level):
     return out
 
 
-def _one_point(f, df, zc, k, box, tol, counter, level):
+def _one_point(f, df, zc, k, box, tol, counter, level, notes):
     """The moments of ``box`` (about ``zc``) see one ``k``-fold point: look closer, or
     report it as ``k``-fold (module docstring, step 4)."""
     h = max(box.half_widths)
-    final = (tol > RANK_TOL or level + 1 >= MAX_LEVELS
-             or SHRINK * h < FLOOR * (1.0 + abs(zc)))
-    if not final:
+    noisy = tol > RANK_TOL
+    if not (noisy or level + 1 >= MAX_LEVELS or SHRINK * h < FLOOR * (1.0 + abs(zc))):
+        n_notes = len(notes)
         try:
-            return _resolve(f, df, zc, k, SHRINK * h, counter, level + 1)
+            return _resolve(f, df, zc, k, SHRINK * h, counter, level + 1, notes)
         except _Noisy:
-            pass  # the next square is noise-limited: this one's verdict stands
+            noisy = True  # the next square is noise-limited: this one's verdict stands
+            del notes[n_notes:]
     zp = polish(f, df, zc, k)
     counter.evaluations += 3
     cands = [zc] + ([zp] if zp is not None and box.contains(zp) and abs(zp - zc) <= 0.1 * h
@@ -173,4 +178,7 @@ def _one_point(f, df, zc, k, box, tol, counter, level):
     if not np.any(np.isfinite(res)):
         raise _Problem(f"{k} zeros within {math.sqrt(tol) * h:.3g} of {zc:.12g}: f is not "
                        f"finite there")
-    return [(complex(cands[int(np.nanargmin(res))]), k)]
+    z = complex(cands[int(np.nanargmin(res))])
+    if noisy:
+        notes.append((z, k, math.sqrt(tol) * h))
+    return [(z, k)]

@@ -134,12 +134,12 @@ class _Counter:
         return res.count
 
 
-def _box_roots(f, df, box, N, counter, problems):
+def _box_roots(f, df, box, N, counter, problems, notes_out):
     """Roots of one box with certified count ``N``, or None to ask for a split.
 
     A zero the moments call ``k``-fold (``k >= 2``) is checked by
     :func:`~ddecont.roots.clusters.resolve_cluster`; a cluster it cannot resolve is left
-    out and described in ``problems``.
+    out and described in ``problems``; ``notes_out`` gets its notes on multiple zeros.
     """
     s, c, r, eta = box_moments(f, df, box, 2 * N, counter, noise_tol=NOISE_TOL)
     if s is None or abs(s[0] - N) > max(1e-6, 10 * eta):
@@ -149,19 +149,20 @@ def _box_roots(f, df, box, N, counter, problems):
         return None
     u, mi = got
     zs = c + r * u
-    out, mine, reps = [], [], []
+    out, mine, mine_notes, reps = [], [], [], []
     for i, (z, k) in enumerate(zip(zs, mi)):
         if k > 1:
             others = np.delete(zs, i)
             h = min(CLUSTER_BOX * r, 0.3 * np.min(np.abs(others - z))) if others.size else \
                 CLUSTER_BOX * r
-            roots, problem = resolve_cluster(f, df, complex(z), int(k), h, counter)
+            roots, problem, notes = resolve_cluster(f, df, complex(z), int(k), h, counter)
             if problem and box.distance(complex(z)) < 3.1 * h:
                 return None  # its squares reached outside the box: a split may help
             if problem:
                 mine.append(problem)
             elif not all(box.contains(w) for w, _ in roots):
                 return None
+            mine_notes.extend(notes)
             out.extend(roots)
             reps.append(complex(z))  # its zeros are certified apart by resolve_cluster
             continue
@@ -178,6 +179,7 @@ def _box_roots(f, df, box, N, counter, problems):
         if np.min(d) < 1e-10 * r:
             return None
     problems.extend(mine)
+    notes_out.extend(mine_notes)
     return out
 
 
@@ -229,13 +231,13 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     total = counter.count(region)
     stack = [(region, total, 0)]
     found: list[tuple[complex, int]] = []
-    problems = []
+    problems, notes = [], []
     while stack:
         box, N, depth = stack.pop()
         if N == 0:
             continue
         if N <= max_per_box:
-            got = _box_roots(f, df, box, N, counter, problems)
+            got = _box_roots(f, df, box, N, counter, problems, notes)
             if got is not None:
                 found.extend(got)
                 continue
@@ -252,7 +254,18 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     res = np.abs(f(np.array(roots, dtype=complex))) if roots else np.array([])
     ok = sum(mult) == total and not problems
     return RootResult(roots, mult, res, region, total, counter.evaluations,
-                      "ok" if ok else "incomplete", "; ".join(problems))
+                      "ok" if ok else "incomplete", "; ".join(problems + _notes(notes)))
+
+
+def _notes(notes):
+    """One line on the multiple zeros kept at the rounding level of ``f``."""
+    if not notes:
+        return []
+    z, k, rad = max(notes, key=lambda n: n[2] / (1.0 + abs(n[0])))
+    one = f"{k} zeros within about {rad:.2g} of {z:.12g} taken as one {k}-fold zero"
+    if len(notes) > 1:
+        one = f"{len(notes)} multiple zeros each taken as one, the widest: {one}"
+    return [one + " (f is at its rounding level on smaller squares)"]
 
 
 def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
