@@ -50,7 +50,12 @@ MAX_LEVELS = 8
 
 
 class _Noisy(Exception):
-    """The moments of a square are too noisy to decide its rank."""
+    """A square where ``f`` is at its rounding level: no count certified, or moments too
+    noisy to decide a rank."""
+
+
+class _Problem(Exception):
+    """A cluster that could not be resolved (the message says why, with its radius)."""
 
 
 def _square(z, h):
@@ -108,16 +113,12 @@ def resolve_cluster(f, df, z, k, h, counter):
         return [], str(err), []
 
 
-class _Problem(Exception):
-    """A cluster that could not be resolved (the message says why, with its radius)."""
-
-
 def _resolve(f, df, z, k, h, counter, level, notes):
     box, seen = _certified_square(z, k, h, counter)
     if box is None:
         kind = _Noisy if all(c is None for c in seen) else _Problem
         raise kind(f"{k} zeros near {z:.12g}: no square of half-width {0.61 * h:.3g} to "
-                       f"{3 * h:.3g} about it holds exactly {k} (counts {seen})")
+                   f"{3 * h:.3g} about it holds exactly {k} (counts {seen})")
     h = max(box.half_widths)
     s, c, r, eta = box_moments(f, df, box, 2 * k, counter, tol=NOISE_TOL,
                                orders=(16, 32, 64, 128, 256))

@@ -21,7 +21,7 @@ import numpy as np
 
 from .newton import newton
 
-__all__ = ["gauss_legendre", "box_moments", "hankel_roots", "polish", "RANK_TOL", "GAP",
+__all__ = ["box_moments", "hankel_roots", "polish", "RANK_TOL", "GAP",
            "NOISE_FACTOR", "NOISE_TOL", "NEWTON_TOL", "NEWTON_MAXIT"]
 
 #: Relative singular value of the Hankel matrix below which a direction is dropped, and the
@@ -38,8 +38,9 @@ NEWTON_MAXIT = 60
 
 
 @lru_cache(maxsize=None)
-def gauss_legendre(n: int):
-    """Gauss-Legendre nodes and weights on [-1, 1] (cached: computing them dominates small boxes)."""
+def _gauss_legendre(n: int):
+    """Gauss-Legendre nodes and weights on [-1, 1] (cached: computing them dominates small
+    boxes)."""
     x, w = np.polynomial.legendre.leggauss(n)
     x.setflags(write=False)
     w.setflags(write=False)
@@ -49,7 +50,7 @@ def gauss_legendre(n: int):
 def _quadrature(f, df, box, nmom, n, counter):
     c = box.center
     r = max(box.half_widths)
-    x, w = gauss_legendre(n)
+    x, w = _gauss_legendre(n)
     s = np.zeros(nmom, dtype=complex)
     for piece in box.pieces:
         z = piece.point((x + 1) / 2)
