@@ -113,7 +113,7 @@ def resolve_cluster(f, df, z, k, h, counter):
         return [], str(err), []
 
 
-def _resolve(f, df, z, k, h, counter, level, notes):
+def _resolve(f, df, z, k, h, counter, level, notes, best=None):
     box, seen = _certified_square(z, k, h, counter)
     if box is None:
         kind = _Noisy if all(c is None for c in seen) else _Problem
@@ -132,7 +132,10 @@ def _resolve(f, df, z, k, h, counter, level, notes):
                        f"precision (the rank of their moments is not clear)")
     u, mi = got
     if u.size == 1:
-        return _one_point(f, df, c + r * complex(u[0]), k, box, tol, counter, level, notes)
+        zc = c + r * complex(u[0])
+        if best is None or eta * h < best[1]:  # the centroid known best (error ~ eta h)
+            best = (zc, eta * h)
+        return _one_point(f, df, zc, k, box, tol, counter, level, notes, best)
     est = c + r * u
     out = []
     for i, (w, m) in enumerate(zip(est, mi)):
@@ -157,29 +160,33 @@ def _resolve(f, df, z, k, h, counter, level, notes):
     return out
 
 
-def _one_point(f, df, zc, k, box, tol, counter, level, notes):
+def _one_point(f, df, zc, k, box, tol, counter, level, notes, best):
     """The moments of ``box`` (about ``zc``) see one ``k``-fold point: look closer, or
-    report it as ``k``-fold (module docstring, step 4)."""
+    report it as ``k``-fold (module docstring, step 4) at ``best[0]``, the centroid of the
+    squares so far with the least error ``best[1]``, or Newton's iterate from it."""
     h = max(box.half_widths)
     noisy = tol > RANK_TOL
     if not (noisy or level + 1 >= MAX_LEVELS or SHRINK * h < FLOOR * (1.0 + abs(zc))):
         n_notes = len(notes)
         try:
-            return _resolve(f, df, zc, k, SHRINK * h, counter, level + 1, notes)
+            return _resolve(f, df, zc, k, SHRINK * h, counter, level + 1, notes, best)
         except _Noisy:
             noisy = True  # the next square is noise-limited: this one's verdict stands
             del notes[n_notes:]
+    zc = best[0]
     zp = polish(f, df, zc, k)
     counter.evaluations += 3
-    cands = [zc] + ([zp] if zp is not None and box.contains(zp) and abs(zp - zc) <= 0.1 * h
-                    else [])
-    # near k zeros that are one point to rounding, |f| ~ dist^k: the smaller residual is
-    # the nearer (Newton with multiplicity k can wander along a pair at the noise level)
-    res = np.abs(f(np.array(cands, dtype=complex)))
-    if not np.any(np.isfinite(res)):
-        raise _Problem(f"{k} zeros within {math.sqrt(tol) * h:.3g} of {zc:.12g}: f is not "
+    # the moments' centroid averages the rounding of f over the square; Newton with
+    # multiplicity k from it can wander along k zeros that are one point at that level, so
+    # its iterate replaces the centroid only where |f| (~ dist^k) is far smaller there
+    z = zc
+    if zp is not None and box.contains(zp) and abs(zp - zc) <= 0.1 * h:
+        res = np.abs(f(np.array([zc, zp], dtype=complex)))
+        if np.isfinite(res[1]) and not res[0] <= 1e4 * res[1]:
+            z = complex(zp)
+    if not np.isfinite(abs(f(np.array([z], dtype=complex))[0])):
+        raise _Problem(f"{k} zeros within {math.sqrt(tol) * h:.3g} of {z:.12g}: f is not "
                        f"finite there")
-    z = complex(cands[int(np.nanargmin(res))])
     if noisy:
         notes.append((z, k, math.sqrt(tol) * h))
     return [(z, k)]
