@@ -9,19 +9,27 @@ the zeros ``u_k`` (multiplicities ``m_k``) are the eigenvalues of the pencil
 ``H_1 - u H_0`` with the Hankel matrices ``H_0 = [s_{i+j}]``,
 ``H_1 = [s_{i+j+1}]`` of size ``n`` = number of distinct zeros (the numerical
 rank of the ``N x N`` Hankel matrix, ``N = s_0``); the ``m_k`` solve the
-Vandermonde system ``sum_k m_k u_k^p = s_p``, ``p < n``.  Moments are
-computed by Gauss-Legendre quadrature on each side, doubled until converged.
+Vandermonde system ``sum_k m_k u_k^p = s_p``, ``p < n``
+(:mod:`~ddecont.roots.moments`).  Moments are computed by Gauss-Legendre quadrature
+on each side, doubled until converged (or, where the rounding of ``f`` near close
+zeros stops them converging, until their differences level off below ``1e-6``; the
+rank threshold then grows with that error).
 
 A box whose count exceeds ``max_per_box``, whose moments do not converge, or
 whose Hankel matrix has no clear numerical rank is split (the cut is moved
-when a zero lies near it).  Each approximation is polished by Newton's method
-(``z -= m f / f'`` for multiplicity ``m``) and must stay in its box; the
+when a zero lies near it).  Each simple zero is polished by Newton's method and
+must stay in its box.  A zero the moments call ``k``-fold (``k >= 2``) is only a
+candidate: zeros closer than about ``1e-4`` of the box look like one.  It is checked
+by :func:`~ddecont.roots.clusters.resolve_cluster` in nested small squares about it
+(certified count ``k``, moments rescaled to the square), which returns the simple
+zeros it resolves or the ``k``-fold zero that stays one point down to the rounding
+of ``f``; a cluster it can resolve neither way is a problem (status
+``"incomplete"``, its radius in the message), never a multiple zero.  The
 multiplicities must add up to the certified count.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Mapping
 
 import numpy as np
@@ -29,15 +37,14 @@ import numpy as np
 from .._result import JsonResult, float_or_nan
 from ..errors import RootCountError
 from .contours import Rectangle
+from .clusters import CLUSTER_BOX, resolve_cluster
 from .counting import count_zeros
-from .newton import newton
+from .moments import (NEWTON_MAXIT, NEWTON_TOL, NOISE_FACTOR, NOISE_TOL,  # noqa: F401
+                      RANK_TOL, box_moments, hankel_roots, polish)
 
 __all__ = ["RootResult", "find_roots", "rightmost"]
 
 _FRACTIONS = (0.5, 0.46, 0.54, 0.42, 0.58, 0.37, 0.63)
-#: Newton polish of a moment estimate: relative step tolerance and iteration limit.
-NEWTON_TOL = 4e-16
-NEWTON_MAXIT = 60
 
 
 class RootResult(JsonResult):
@@ -127,86 +134,52 @@ class _Counter:
         return res.count
 
 
-@lru_cache(maxsize=None)
-def _gauss_legendre(n: int):
-    """Gauss-Legendre nodes and weights on [-1, 1] (cached: computing them dominates small boxes)."""
-    x, w = np.polynomial.legendre.leggauss(n)
-    x.setflags(write=False)
-    w.setflags(write=False)
-    return x, w
+def _box_roots(f, df, box, N, counter, problems, notes_out):
+    """Roots of one box with certified count ``N``, or None to ask for a split.
 
-
-def _moments(f, df, box, nmom, counter, tol=1e-11):
-    """Normalised moments (1) by Gauss-Legendre quadrature on the 4 sides."""
-    c = box.center
-    r = max(box.half_widths)
-    prev = None
-    for n in (32, 64, 128, 256, 512, 1024):
-        x, w = _gauss_legendre(n)
-        s = np.zeros(nmom, dtype=complex)
-        for piece in box.pieces:
-            z = piece.point((x + 1) / 2)
-            dz = piece.tangent((x + 1) / 2) * (w / 2)
-            g = df(z) / f(z)
-            counter.evaluations += n
-            u = (z - c) / r
-            s += (u[None, :] ** np.arange(nmom)[:, None] * (g * dz)[None, :]).sum(axis=1)
-        s /= 2j * np.pi
-        if prev is not None and np.max(np.abs(s - prev)) < tol * max(1.0, np.max(np.abs(s))):
-            return s, c, r
-        prev = s
-    return None, c, r
-
-
-def _polish(f, df, z, m):
-    """Newton (:func:`~ddecont.roots.newton.newton`, step ``m f / f'``) from a moment estimate.
-
-    ``None`` when ``f`` or ``f'`` is not finite or ``f'`` vanishes on the way; an iterate
-    whose step stalls above the tolerance (rounding level near a multiple root) is kept:
-    the caller checks it stays in its box, and its residual is reported.
+    A zero the moments call ``k``-fold (``k >= 2``) is checked by
+    :func:`~ddecont.roots.clusters.resolve_cluster`; a cluster it cannot resolve is left
+    out and described in ``problems``; ``notes_out`` gets its notes on multiple zeros.
     """
-    res = newton(lambda w: complex(f(np.array([w]))[0]), lambda w: complex(df(np.array([w]))[0]),
-                 z, multiplicity=m, tol=NEWTON_TOL, maxit=NEWTON_MAXIT)
-    return res.root if res.status in ("converged", "max-iterations") else None
-
-
-def _box_roots(f, df, box, N, counter):
-    """Roots of one box with certified count ``N``, or None to ask for a split."""
-    s, c, r = _moments(f, df, box, 2 * N, counter)
-    if s is None or abs(s[0] - N) > 1e-6:
+    s, c, r, eta = box_moments(f, df, box, 2 * N, counter, noise_tol=NOISE_TOL)
+    if s is None or abs(s[0] - N) > max(1e-6, 10 * eta):
         return None
-    import scipy.linalg  # imported here: the warm stability path does not need it
-
-    H0 = scipy.linalg.hankel(s[:N], s[N - 1:2 * N - 1])
-    sv = scipy.linalg.svdvals(H0)
-    rel = sv / sv[0]
-    n = int(np.sum(rel > 1e-8))
-    if n < N and rel[n - 1] < 1e-4:  # no clear gap between kept and dropped values
+    got = hankel_roots(s, N, max(RANK_TOL, NOISE_FACTOR * eta))
+    if got is None:
         return None
-    H0n = scipy.linalg.hankel(s[:n], s[n - 1:2 * n - 1])
-    H1n = scipy.linalg.hankel(s[1:n + 1], s[n:2 * n])
-    u = scipy.linalg.eigvals(H1n, H0n)
-    if not np.all(np.isfinite(u)):
-        return None
-    V = u[None, :] ** np.arange(n)[:, None]
-    m = np.linalg.solve(V, s[:n])
-    mi = np.rint(m.real).astype(int)
-    if np.any(np.abs(m - mi) > 0.1) or np.any(mi < 1) or mi.sum() != N:
-        return None
+    u, mi = got
     zs = c + r * u
-    out = []
-    for z, k in zip(zs, mi):
-        zp = _polish(f, df, complex(z), int(k))
+    out, mine, mine_notes, reps = [], [], [], []
+    for i, (z, k) in enumerate(zip(zs, mi)):
+        if k > 1:
+            others = np.delete(zs, i)
+            h = min(CLUSTER_BOX * r, 0.3 * np.min(np.abs(others - z))) if others.size else \
+                CLUSTER_BOX * r
+            roots, problem, notes = resolve_cluster(f, df, complex(z), int(k), h, counter)
+            if problem and box.distance(complex(z)) < 3.1 * h:
+                return None  # its squares reached outside the box: a split may help
+            if problem:
+                mine.append(problem)
+            elif not all(box.contains(w) for w, _ in roots):
+                return None
+            mine_notes.extend(notes)
+            out.extend(roots)
+            reps.append(complex(z))  # its zeros are certified apart by resolve_cluster
+            continue
+        zp = polish(f, df, complex(z), 1)
         counter.evaluations += 2
         if zp is None or not box.contains(zp) or abs(zp - z) > 0.1 * r:
             return None
-        out.append((zp, int(k)))
-    zz = np.array([z for z, _ in out])
+        out.append((zp, 1))
+        reps.append(zp)
+    zz = np.array(reps)
     if zz.size > 1:
         d = np.abs(zz[:, None] - zz[None, :])
         np.fill_diagonal(d, np.inf)
         if np.min(d) < 1e-10 * r:
             return None
+    problems.extend(mine)
+    notes_out.extend(mine_notes)
     return out
 
 
@@ -234,14 +207,18 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     max_per_box : int
         Largest count handled by one moment computation.
     max_depth : int
-        Subdivision depth limit (a cluster narrower than ``2**-max_depth``
-        times the region is reported as one multiple zero).
+        Subdivision depth limit (a box still unresolved there is a problem).
 
     Returns
     -------
     RootResult
         ``status == "ok"`` when the located multiplicities add up to the
-        certified count; otherwise ``"incomplete"`` with a message.
+        certified count; otherwise ``"incomplete"`` with a message.  A
+        multiplicity ``k >= 2`` means ``k`` zeros certified in a small square
+        whose moments see one point at the accuracy ``f`` allows there
+        (:mod:`~ddecont.roots.clusters`): a genuine multiple zero, or zeros closer
+        than double precision can tell apart (about ``1e-8`` relative for two
+        zeros of an ``f`` evaluated with cancellation).
 
     Raises
     ------
@@ -254,13 +231,13 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     total = counter.count(region)
     stack = [(region, total, 0)]
     found: list[tuple[complex, int]] = []
-    problems = []
+    problems, notes = [], []
     while stack:
         box, N, depth = stack.pop()
         if N == 0:
             continue
         if N <= max_per_box:
-            got = _box_roots(f, df, box, N, counter)
+            got = _box_roots(f, df, box, N, counter, problems, notes)
             if got is not None:
                 found.extend(got)
                 continue
@@ -277,7 +254,18 @@ def find_roots(f, df, region: Rectangle, *, max_per_box: int = 4, max_depth: int
     res = np.abs(f(np.array(roots, dtype=complex))) if roots else np.array([])
     ok = sum(mult) == total and not problems
     return RootResult(roots, mult, res, region, total, counter.evaluations,
-                      "ok" if ok else "incomplete", "; ".join(problems))
+                      "ok" if ok else "incomplete", "; ".join(problems + _notes(notes)))
+
+
+def _notes(notes):
+    """One line on the multiple zeros kept at the rounding level of ``f``."""
+    if not notes:
+        return []
+    z, k, rad = max(notes, key=lambda n: n[2] / (1.0 + abs(n[0])))
+    one = f"{k} zeros within about {rad:.2g} of {z:.12g} taken as one {k}-fold zero"
+    if len(notes) > 1:
+        one = f"{len(notes)} multiple zeros each taken as one, the widest: {one}"
+    return [one + " (f is at its rounding level on smaller squares)"]
 
 
 def rightmost(cf, n: int = 5, *, sigma: float = 1.0, sigma_max: float = 64.0,
