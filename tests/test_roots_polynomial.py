@@ -7,10 +7,12 @@ array is degenerate (roots ``exp(2 pi i k / 5)``), and a multiple root near the
 axis that rounding splits across it.
 """
 
+import math
+
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from ddecont.errors import RootCountError
@@ -25,17 +27,46 @@ _im = st.floats(0.1, 3.0)
 
 
 def _match(found, expected, tol):
-    """Every expected root has a found root within ``tol`` (multiset matching)."""
+    """Every expected root has a found root within ``tol`` (multiset matching; ``tol`` a
+    number or a function of the expected root)."""
     found = list(found)
     for r in expected:
         j = int(np.argmin([abs(f - r) for f in found]))
-        assert abs(found[j] - r) < tol, (found, expected)
+        t = tol(r) if callable(tol) else tol
+        assert abs(found[j] - r) < t, (found, expected, t)
         found.pop(j)
+
+
+def _perturbation_tol(c, roots):
+    """How far the roots of the rounded coefficients ``c`` may move in double precision.
+
+    A root ``r`` of multiplicity ``m`` of ``p`` moves by ``delta`` with
+    ``|p^(m)(r)| delta^m / m! ~ |delta p(r)|``; a backward-stable eigenvalue solver (the
+    companion matrix) perturbs the coefficients by about ``n eps |c|``, so
+    ``|delta p(r)| <= n eps sum |c_i| |r|^(n-i)``.  With 100 times that noise (a factor
+    100 for simple roots, 4.6 for triple ones), and at least 1e-9.
+    """
+    c = np.asarray(c, dtype=complex)
+    n = len(c) - 1
+    eps = np.finfo(float).eps
+
+    def tol(r):
+        m = sum(abs(complex(q) - complex(r)) == 0 for q in roots)
+        dp = np.polyder(c, m) if m else c
+        dpm = abs(np.polyval(dp, r))
+        noise = n * eps * float(np.sum(np.abs(c) * abs(r) ** np.arange(n, -1, -1)))
+        if dpm == 0:
+            return 1e-3
+        return max((100 * math.factorial(m) * noise / dpm) ** (1.0 / m), 1e-9)
+    return tol
 
 
 @settings(max_examples=60, deadline=None)
 @given(st.lists(_re, min_size=0, max_size=3), st.lists(st.tuples(_re, _im), min_size=0,
                                                        max_size=3))
+@example(reals=[2.0], pairs=[(2.0, 0.125)] * 3)   # a triple pair next to a real root
+@example(reals=[1.0], pairs=[(1.0, 1.0)] * 2)     # a double pair level with the rightmost
+@example(reals=[0.1], pairs=[(-0.05, 1.0)])       # the lam^2 coefficient is exactly 0
 def test_real_coefficients_from_known_roots(reals, pairs):
     roots = list(reals) + [complex(x, y) for x, y in pairs] + [complex(x, -y) for x, y in pairs]
     if not roots:
@@ -44,10 +75,15 @@ def test_real_coefficients_from_known_roots(reals, pairs):
     expected = sum(complex(r).real > 0 for r in roots)
     res = count_polynomial_unstable(c)
     assert res.count == expected and res.status == "ok" and res.on_axis == []
-    _match(res.roots, roots, 1e-3)  # a k-fold root is good to about eps**(1/k)
-    assert routh_sign_changes(c[None, :])[0] == expected  # Routh's theorem on its own
-    top = max(complex(r).real for r in roots)
-    assert abs(res.rightmost.real - top) < 1e-3 and res.rightmost.imag >= -1e-9
+    tol = _perturbation_tol(c, roots)  # a k-fold root is good to about eps**(1/k) (scaled)
+    _match(res.roots, roots, tol)
+    changes = routh_sign_changes(c[None, :])[0]  # Routh's theorem on its own
+    if np.isnan(changes):  # a zero pivot (e.g. an exactly zero coefficient): the array of
+        changes = routh_sign_changes(np.convolve(c, [1.0, 0.75])[None, :])[0]  # p (lam + 3/4)
+    assert changes == expected
+    top = max(complex(r).real for r in roots)  # any root with (nearly) this real part may be
+    assert abs(res.rightmost.real - top) < max(map(tol, roots))  # reported as the rightmost
+    assert res.rightmost.imag >= -1e-9
 
 
 @settings(max_examples=60, deadline=None)
