@@ -17,9 +17,9 @@ second, certified method:
 * the roots of the strip left of ``x`` are then all located by contour moments and Newton
   (:func:`~ddecont.roots.locate.find_roots`) in the rectangle
   ``[-sigma, x] x [-R, R]``, ``R = 1.05 rho_sigma``; their multiplicities must add up to
-  the certified count of the rectangle.  A multiple zero found there is located again in
-  a box of half-width ``MULTIPLE_BOX (1 + |z|)`` about it: the moments of a large
-  rectangle take zeros closer than about ``1e-4`` of its size for one multiple zero.
+  the certified count of the rectangle (a multiple zero is reported only once
+  :func:`~ddecont.roots.locate.find_roots` has checked it in small boxes about it,
+  :mod:`ddecont.roots.clusters`).
 
 Cost cap: ``rho_sigma <= RHO_MAX`` and at most ``count_max`` roots in the strip (the count
 along the left edge grows with ``rho_sigma tau_max``).  Where the cap stops the search,
@@ -218,49 +218,9 @@ def _locate(cf, vals, sigma, c, right=None):
         roots = [(complex(z), int(m)) for z, m in zip(res.roots, res.multiplicities)]
         if res.status != "ok" or res.count < c or sum(m for _, m in roots) != res.count:
             return None, sigma, c
-        roots = _resolve_multiple(f, df, roots)
-        return (None if roots is None else roots), s, res.count
+        return sorted(roots, key=lambda r: root_order(r[0])), s, res.count
     return None, sigma, c
 
-
-#: Half-width (times ``1 + |z|``) of the box in which a multiple zero is located again.
-MULTIPLE_BOX = 1e-3
-
-
-def _resolve_multiple(f, df, roots):
-    """``roots`` with each multiple zero ``(z, m)`` located again in the box of half-width
-    ``MULTIPLE_BOX (1 + |z|)`` about it.
-
-    The moments of a large rectangle cannot tell ``m`` zeros closer than about ``1e-4`` of
-    its size from one ``m``-fold zero (the Hankel matrix's numerical rank); in the small box
-    they are told apart down to about ``1e-7 (1 + |z|)``.  What is still multiple there is
-    kept with its multiplicity (``m`` zeros, with multiplicity, in that box).  None when
-    the small box's count is not ``m``.
-    """
-    from .contours import Rectangle
-    from .locate import find_roots
-
-    out = []
-    for z, m in roots:
-        if m == 1:
-            out.append((z, m))
-            continue
-        got = None
-        for h in (MULTIPLE_BOX, 1.37 * MULTIPLE_BOX):
-            h *= 1.0 + abs(z)
-            try:
-                res = find_roots(f, df, Rectangle(z.real - h, z.real + h, z.imag - h,
-                                                  z.imag + h))
-            except RootCountError:
-                continue
-            if res.status == "ok" and res.count == m:
-                got = [(complex(w), int(k)) for w, k in zip(res.roots, res.multiplicities)]
-                break
-        if got is None:
-            return None
-        out.extend(got)
-    out.sort(key=lambda r: root_order(r[0]))
-    return out
 
 
 def _bisect(sh, vals, lo, hi, k, count_max):
