@@ -294,11 +294,12 @@ class CompiledCharacteristicFunction(CharacteristicFunction):
         """``d^j f/dlam^j`` in mpmath, from the cache (:mod:`ddecont.characteristic_dparam`)."""
         return mp_lam_derivative(self, self._entry, j)
 
-    def one_delay_code(self, delay: str | None = None):
-        """The one-delay split's numerics from the cache (:mod:`ddecont.characteristic_split`)."""
+    def one_delay_code(self, delay: str | None, split_symbolic):
+        """The one-delay split's numerics from the cache (:mod:`ddecont.characteristic_split`;
+        ``split_symbolic`` derives it when the cache has nothing usable)."""
         from .characteristic_split import memo_one_delay_code
 
-        return memo_one_delay_code(self, self._entry, delay)
+        return memo_one_delay_code(self, self._entry, delay, split_symbolic)
 
     def shifted(self, name: str) -> CharacteristicFunction:
         """``f(mu + x)`` evaluated from this function's loaded code (no entry of its own)."""

@@ -60,11 +60,10 @@ def _check(rec, parameters) -> None:
     check_expression_text(rec["sigma"], set(names), max_length=MAX_TEXT)
 
 
-def _derive(cf, delay):
+def _derive(cf, delay, split_symbolic):
     """The record of ``cf``'s split (or refusal), and its functions (``None`` if refused)."""
     import sympy as sp
 
-    from .roots.one_delay import split_symbolic
     from .symbolic.codegen import numpy_source
 
     base = {"kind": "one-delay-split", "parameters": list(cf.parameters)}
@@ -83,10 +82,12 @@ def _derive(cf, delay):
     return rec, [fns[f"c_{j}"] for j in range(len(exprs))]
 
 
-def one_delay_code(cf, entry, delay: str | None):
+def one_delay_code(cf, entry, delay: str | None, split_symbolic):
     """``(tau name, other names, len(P), sigma text, [mpmath functions of P, Q, sigma])`` of
     ``cf``'s one-delay split; ``entry`` is ``(name, source)`` of ``cf``'s record (``None``:
-    nothing is stored).
+    nothing is stored); ``split_symbolic(cf, delay)`` is the engine's symbolic split
+    (:func:`ddecont.roots.one_delay.split_symbolic`, passed in: this core module does not
+    import the engine), called only when nothing usable is cached.
 
     Raises
     ------
@@ -106,12 +107,10 @@ def one_delay_code(cf, entry, delay: str | None):
             _cache.discard(name, entry[1], str(exc))
             rec = None
     if rec is None:
-        rec, fns = _derive(cf, delay)
+        rec, fns = _derive(cf, delay, split_symbolic)
         if rec is not None and entry is not None:
             _cache.store(name, entry[1], rec)
         if rec is None:  # unstorable code: the split itself is at hand
-            from .roots.one_delay import split_symbolic
-
             s = split_symbolic(cf, delay)
             return s.tau.name, s.names, len(s.p), str(s.sigma), fns
     if "error" in rec:
@@ -119,12 +118,12 @@ def one_delay_code(cf, entry, delay: str | None):
     return rec["tau"], tuple(rec["names"]), rec["n_p"], rec["sigma"], fns
 
 
-def memo_one_delay_code(cf, entry, delay: str | None):
+def memo_one_delay_code(cf, entry, delay: str | None, split_symbolic):
     """:func:`one_delay_code`, computed once per ``cf`` and ``delay`` (a refusal too)."""
     memo = cf.__dict__.setdefault("_one_delay_memo", {})
     if delay not in memo:
         try:
-            memo[delay] = one_delay_code(cf, entry, delay)
+            memo[delay] = one_delay_code(cf, entry, delay, split_symbolic)
         except ValueError as exc:
             memo[delay] = str(exc)
     if isinstance(memo[delay], str):

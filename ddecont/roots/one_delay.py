@@ -191,7 +191,7 @@ def _split_code(cf, delay):
     :func:`split_symbolic`; ``ValueError`` if ``cf`` is not of the form."""
     code = getattr(cf, "one_delay_code", None)
     if code is not None:
-        return code(delay)
+        return code(delay, split_symbolic)
     s = split_symbolic(cf, delay)
     return s.tau.name, s.names, len(s.p), str(s.sigma), _mp_functions(cf, delay)
 
