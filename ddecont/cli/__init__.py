@@ -142,6 +142,17 @@ def single_blas_thread() -> None:
             os.environ.setdefault(var, "1")
 
 
+def _run(args) -> int:
+    """``args.func(args)``; with ``--quiet``, also the progress lines that deep computations
+    print on their own (:mod:`ddecont._progress`) are silenced, for this command only."""
+    if getattr(args, "quiet", False):
+        from .._progress import quiet
+
+        with quiet():
+            return int(args.func(args) or 0)
+    return int(args.func(args) or 0)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the console script; returns the exit code."""
     single_blas_thread()
@@ -150,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         return _missing_action(parser, args)
     try:
-        return int(args.func(args) or 0)
+        return _run(args)
     except KeyboardInterrupt:
         print(f"{_name(args)}: interrupted", file=sys.stderr)
         return 130

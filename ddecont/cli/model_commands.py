@@ -45,8 +45,9 @@ _OPTIONS = {
                               "grid point can be missed)"),
     # the actions with progress (curve, points, equilibria) add their own --quiet
     "--quiet": dict(action="store_true",
-                    help="accepted by every model action; this one prints no progress, so "
-                         "there is nothing to silence (warnings still go to stderr)"),
+                    help="no progress on stderr: this action prints none of its own, but "
+                         "the symbolic derivation of a model of 5 or more variables does "
+                         "(warnings still go to stderr)"),
     "--resume": dict(metavar="FILE", default=None,
                      help="JSON-lines file: each finished curve is appended as it is done; "
                           "rerunning the same request with the same FILE reuses them"),

@@ -53,7 +53,8 @@ def register(sub) -> None:
 
     add_model_options(p, ("--model", "--set", "--json", "--n-roots"))
     p.add_argument("--quiet", action="store_true",
-                   help="no progress bar on stderr (maps of 400 points or more) and, with "
+                   help="no progress bar on stderr (maps of 400 points or more), no "
+                        "progress lines of a large model's symbolic derivation and, with "
                         "--model --out, no 'wrote FILE' line; warnings still print")
     p.set_defaults(func=run)
 

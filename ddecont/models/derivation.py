@@ -27,6 +27,7 @@ import time
 import numpy as np
 import sympy as sp
 
+from .._progress import note
 from ..characteristic import LAM, CharacteristicFunction, NeutralRoot
 from ..symbolic.charmatrix import (characteristic_determinant, characteristic_matrix,
                                    delay_jacobians, repeated_factor)
@@ -84,8 +85,8 @@ def linearise(model) -> Linearisation:
     n_vars = len(model.variables)
     t0 = time.perf_counter()
     if n_vars >= PROGRESS_VARIABLES:
-        print(f"ddecont: {model.source}: deriving the characteristic determinant of {n_vars} "
-              f"variables symbolically (this can take minutes)...", file=sys.stderr, flush=True)
+        note(f"ddecont: {model.source}: deriving the characteristic determinant of {n_vars} "
+             f"variables symbolically (this can take minutes)...")
     cur, delayed, rhs = model.state_symbols()
     to_cur = {s: c for syms in delayed.values() for s, c in zip(syms, cur)}
     eqs = [r.xreplace(to_cur) for r in rhs]
@@ -109,8 +110,7 @@ def linearise(model) -> Linearisation:
     allx = list(cur) + [s for syms in delayed.values() for s in syms]
     checks = (F.xreplace(to_cur), F.jacobian(allx).xreplace(to_cur))
     if n_vars >= PROGRESS_VARIABLES:  # the line that closes the one above (printed either way)
-        print(f"ddecont: {model.source}: derived in {time.perf_counter() - t0:.1f} s",
-              file=sys.stderr, flush=True)
+        note(f"ddecont: {model.source}: derived in {time.perf_counter() - t0:.1f} s")
     return Linearisation(equilibrium=eq, kind="numeric" if numeric else "symbolic",
                          source=source, closed_form_status=status,
                          equilibrium_message=message, eq_names=tuple(eq_names),
