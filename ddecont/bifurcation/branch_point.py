@@ -41,6 +41,9 @@ from typing import Callable
 
 import numpy as np
 
+from ..continuation.corrector import bordered_newton
+from ..continuation.parameters import ContinuationParameters
+
 __all__ = ["zero_eigenvalue_kind", "locate_branch_point", "crossing_branches",
            "BranchPointFit"]
 
@@ -259,14 +262,11 @@ def crossing_branches(residual: Callable, jacobian: Callable, fit: BranchPointFi
 
 
 def _along(residual, jacobian, y, t, sign):
-    """``P - P*`` of the point of the curve at ``t . (y' - y) = sign h`` (Newton), or None."""
-    h = sign * 1e-3 * (1.0 + float(np.max(np.abs(y))))
-    z = y + h * t
-    for _ in range(30):
-        G = np.concatenate([residual(z), [t @ (z - y) - h]])
-        dz = np.linalg.solve(np.vstack([jacobian(z), t[None, :]]), -G)
-        z = z + dz
-        if np.max(np.abs(dz)) <= 1e-15 * (1.0 + np.max(np.abs(z))):
-            break
-    ok = np.max(np.abs(residual(z))) <= 1e-12 * (1.0 + np.max(np.abs(z)))
-    return float(z[-1] - y[-1]) if ok else None
+    """``P - P*`` of the point of the curve at ``t . (y' - y) = sign h`` or None: the
+    continuation's corrector (:func:`~ddecont.continuation.corrector.bordered_newton`) from
+    ``y + sign h t`` in the hyperplane normal to the unit vector ``t``."""
+    size = 1.0 + float(np.max(np.abs(y)))
+    h = 1e-3 * size
+    params = ContinuationParameters(tol_residual=1e-12 * size, tol_step=1e-15, max_iterations=30)
+    res = bordered_newton(residual, jacobian, y + sign * h * t, t, params, h=h)
+    return float(res.x[-1] - y[-1]) if res.converged else None
