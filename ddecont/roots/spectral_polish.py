@@ -109,10 +109,10 @@ def _det_ratio(z, s: DelaySystem):
         return 0, 1  # Delta(z) singular: z is a root to working precision
 
 
-def _newton(z, s: DelaySystem, multiplicity=1, maxit=NEWTON_MAXIT):
+def _newton(z, s: DelaySystem, multiplicity=1, maxit=NEWTON_MAXIT, tol=NEWTON_TOL):
     with np.errstate(all="ignore"):
         return newton_ratio(lambda w: _det_ratio(w, s), complex(z), multiplicity=multiplicity,
-                            tol=NEWTON_TOL, maxit=maxit)
+                            tol=tol, maxit=maxit)
 
 
 def polish_root(z, A0, delays, matrices, *, tol: float = NEWTON_TOL, maxit: int = NEWTON_MAXIT,
@@ -124,10 +124,7 @@ def polish_root(z, A0, delays, matrices, *, tol: float = NEWTON_TOL, maxit: int 
     working precision (converged), a non-finite ``Delta`` (a spurious far-left proposal
     overflowing) or a vanishing trace does not converge.
     """
-    s = check_system(A0, delays, matrices)
-    with np.errstate(all="ignore"):
-        res = newton_ratio(lambda w: _det_ratio(w, s), complex(z), multiplicity=multiplicity,
-                           tol=tol, maxit=maxit)
+    res = _newton(z, check_system(A0, delays, matrices), multiplicity, maxit, tol)
     return res.root, res.converged
 
 
