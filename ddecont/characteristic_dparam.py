@@ -79,6 +79,40 @@ def _expected(parameters) -> dict:
     return {f"{pre}_{i}": n + 1 for pre in ("dp", "dlam_dp") for i in range(n)}
 
 
+def _code_entry(entry, suffix: str, kind: str, parameters, load, make_code, fallback=None):
+    """The functions of the cache entry ``<name><suffix>`` (``entry = (name, source)`` of the
+    characteristic record, or ``None``: nothing is read or stored).
+
+    A stored record ``{kind, parameters, code}`` of this ``kind`` and these ``parameters``
+    is loaded by ``load(code)`` (the AST-whitelisted loaders of :mod:`ddecont._compiled`);
+    a malformed or refused one gives one warning and is discarded.  Otherwise
+    ``make_code()`` prints fresh code, which is loaded and stored; if that code falls
+    outside the whitelist, ``fallback()`` is returned instead (nothing is stored), or, with
+    no ``fallback``, the :class:`GeneratedCodeError` is raised.
+    """
+    name = None if entry is None else entry[0] + suffix
+    rec = None if entry is None else _cache.load(name, entry[1])
+    if rec is not None:
+        try:
+            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
+                    and rec["kind"] == kind and rec["parameters"] == list(parameters)
+                    and isinstance(rec["code"], str)):
+                raise GeneratedCodeError("malformed record")
+            return load(rec["code"])
+        except GeneratedCodeError as exc:
+            _cache.discard(name, entry[1], str(exc))
+    rec = {"kind": kind, "parameters": list(parameters), "code": make_code()}
+    try:
+        out = load(rec["code"])
+    except GeneratedCodeError:
+        if fallback is None:
+            raise
+        return fallback()
+    if entry is not None:
+        _cache.store(name, entry[1], rec)
+    return out
+
+
 def dparam_functions(cf, entry, symbolic) -> dict:
     """``{dp_i, dlam_dp_i: function}`` of a compiled ``cf``: from the entry
     ``<name>|dparam`` (``entry`` is ``(name, source)`` of ``cf``'s record, or ``None``: then
@@ -92,26 +126,15 @@ def dparam_functions(cf, entry, symbolic) -> dict:
         sympy-backed functions, as for a record).
     """
     expected = _expected(cf.parameters)
-    name = None if entry is None else entry[0] + "|dparam"
-    rec = None if entry is None else _cache.load(name, entry[1])
-    if rec is not None:
-        try:
-            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
-                    and rec["kind"] == "characteristic-dparam"
-                    and rec["parameters"] == list(cf.parameters)
-                    and isinstance(rec["code"], str)):
-                raise GeneratedCodeError("malformed record")
-            return load_numpy_functions(rec["code"], expected, argument_exponents=True)
-        except GeneratedCodeError as exc:
-            _cache.discard(name, entry[1], str(exc))
-    from .symbolic.codegen import numpy_source
 
-    rec = {"kind": "characteristic-dparam", "parameters": list(cf.parameters),
-           "code": numpy_source(dparam_table(symbolic()))}
-    fns = load_numpy_functions(rec["code"], expected, argument_exponents=True)
-    if entry is not None:
-        _cache.store(name, entry[1], rec)
-    return fns
+    def make_code():
+        from .symbolic.codegen import numpy_source
+
+        return numpy_source(dparam_table(symbolic()))
+
+    return _code_entry(entry, "|dparam", "characteristic-dparam", cf.parameters,
+                       lambda code: load_numpy_functions(code, expected,
+                                                         argument_exponents=True), make_code)
 
 
 def mp_lam_derivative(cf, entry, j: int):
@@ -122,34 +145,30 @@ def mp_lam_derivative(cf, entry, j: int):
     from ._compiled import load_mpmath_functions
 
     expected = {"d": len(cf.parameters) + 1}
-    name = None if entry is None else f"{entry[0]}|mp-dlam:{int(j)}"
-    rec = None if entry is None else _cache.load(name, entry[1])
-    if rec is not None:
-        try:
-            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
-                    and rec["kind"] == "characteristic-mp-dlam"
-                    and rec["parameters"] == list(cf.parameters)
-                    and isinstance(rec["code"], str)):
-                raise GeneratedCodeError("malformed record")
-            return load_mpmath_functions(rec["code"], expected)["d"]
-        except GeneratedCodeError as exc:
-            _cache.discard(name, entry[1], str(exc))
-    import sympy as sp
+    derived = {}
 
-    from .symbolic.codegen import function_source
+    def symbolic():  # the derivative and its arguments, in sympy (only on a miss)
+        if not derived:
+            import sympy as sp
 
-    by_name = {s.name: s for s in cf.expr.free_symbols}
-    syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
-    expr = sp.diff(cf.expr, cf.lam, j)
-    rec = {"kind": "characteristic-mp-dlam", "parameters": list(cf.parameters),
-           "code": function_source("d", (cf.lam, *syms), expr, False, "mpmath")}
-    try:
-        fn = load_mpmath_functions(rec["code"], expected)["d"]
-    except GeneratedCodeError:
-        return sp.lambdify((cf.lam, *syms), expr, modules="mpmath")
-    if entry is not None:
-        _cache.store(name, entry[1], rec)
-    return fn
+            by_name = {s.name: s for s in cf.expr.free_symbols}
+            syms = [by_name.get(p, sp.Symbol(p)) for p in cf.parameters]
+            derived.update(args=(cf.lam, *syms), expr=sp.diff(cf.expr, cf.lam, j))
+        return derived["args"], derived["expr"]
+
+    def make_code():
+        from .symbolic.codegen import function_source
+
+        return function_source("d", *symbolic(), False, "mpmath")
+
+    def fallback():
+        import sympy as sp
+
+        return sp.lambdify(*symbolic(), modules="mpmath")
+
+    return _code_entry(entry, f"|mp-dlam:{int(j)}", "characteristic-mp-dlam", cf.parameters,
+                       lambda code: load_mpmath_functions(code, expected)["d"], make_code,
+                       fallback)
 
 
 def _mp_expected(parameters, n_neutral: int) -> dict:
@@ -164,32 +183,26 @@ def mpmath_functions(cf, entry, symbolic) -> dict:
     its sympy-backed function (for a miss)."""
     from ._compiled import load_mpmath_functions
 
-    n_neutral = len(cf.neutral_root_labels)
-    expected = _mp_expected(cf.parameters, n_neutral)
-    name = None if entry is None else entry[0] + "|mpmath"
-    rec = None if entry is None else _cache.load(name, entry[1])
-    if rec is not None:
-        try:
-            if not (isinstance(rec, dict) and set(rec) == {"kind", "parameters", "code"}
-                    and rec["kind"] == "characteristic-mpmath"
-                    and rec["parameters"] == list(cf.parameters)):
-                raise GeneratedCodeError("malformed record")
-            return load_mpmath_functions(rec["code"], expected)
-        except GeneratedCodeError as exc:
-            _cache.discard(name, entry[1], str(exc))
-    from .symbolic.codegen import numpy_source
+    expected = _mp_expected(cf.parameters, len(cf.neutral_root_labels))
+    tables = []
 
-    sym = symbolic()
-    args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
-    table = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
-    table.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
-    table.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
-    rec = {"kind": "characteristic-mpmath", "parameters": list(cf.parameters),
-           "code": numpy_source(table, "mpmath")}
-    try:
-        fns = load_mpmath_functions(rec["code"], expected)
-    except GeneratedCodeError:  # outside the whitelist: lambdified as the sympy side does
-        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table.items()}
-    if entry is not None:
-        _cache.store(name, entry[1], rec)
-    return fns
+    def table():  # the expressions, in sympy (only on a miss)
+        if not tables:
+            sym = symbolic()
+            args, syms = (lam_symbol(),) + sym.parameter_symbols, sym.parameter_symbols
+            t = {"f": (args, sym.expr), "dlam": (args, sym.dlam_expr)}
+            t.update({f"dp_{i}": (args, sym.expr.diff(x)) for i, x in enumerate(syms)})
+            t.update({f"neutral_{i}": (syms, nr.value) for i, nr in enumerate(sym.neutral_roots)})
+            tables.append(t)
+        return tables[0]
+
+    def make_code():
+        from .symbolic.codegen import numpy_source
+
+        return numpy_source(table(), "mpmath")
+
+    def fallback():  # outside the whitelist: lambdified as the sympy side does
+        return {k: lambdify_function(a, e, "mpmath") for k, (a, e) in table().items()}
+
+    return _code_entry(entry, "|mpmath", "characteristic-mpmath", cf.parameters,
+                       lambda code: load_mpmath_functions(code, expected), make_code, fallback)
