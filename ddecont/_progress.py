@@ -3,7 +3,8 @@
 Most long computations take a ``progress`` callback from their caller.  A few deep ones
 (the symbolic derivation of a large model, :func:`ddecont.models.derivation.linearise`)
 report on their own, because the wait can be minutes; they print through :func:`note`, which
-``--quiet`` silences (the CLI calls :func:`set_quiet`), as does ``with quiet():`` in Python.
+``--quiet`` silences (the CLI runs the command inside :func:`quiet`), as does
+``with quiet():`` in Python.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import contextlib
 import contextvars
 import sys
 
-__all__ = ["note", "quiet", "set_quiet"]
+__all__ = ["note", "quiet"]
 
 _QUIET = contextvars.ContextVar("ddecont_quiet", default=False)
 
@@ -21,11 +22,6 @@ def note(message: str) -> None:
     """``message`` on stderr (flushed), unless progress is silenced."""
     if not _QUIET.get():
         print(message, file=sys.stderr, flush=True)
-
-
-def set_quiet(value: bool = True) -> None:
-    """Silence (or restore) :func:`note` in this context, e.g. for the rest of a command."""
-    _QUIET.set(bool(value))
 
 
 @contextlib.contextmanager
