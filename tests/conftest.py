@@ -1,15 +1,21 @@
 """Shared test configuration.
 
-The swarm's symbolic derivation is cached on disk; tests use a private cache
-directory so that a stale user cache can never hide a derivation change.
+The symbolic derivations are cached on disk. Each run of the suite gets a new, empty
+cache directory of its own (removed at exit), so that neither a stale user cache nor the
+cache a previous run left behind can hide a derivation change or a cold-path message.
+Subprocesses started by tests inherit it through ``DDECONT_CACHE_DIR``.
 """
 
+import atexit
 import os
+import shutil
 import tempfile
 
 import pytest
 
-os.environ.setdefault("DDECONT_CACHE_DIR", os.path.join(tempfile.gettempdir(), "ddecont-test-cache"))
+_RUN_CACHE = tempfile.mkdtemp(prefix="ddecont-test-cache-")
+atexit.register(shutil.rmtree, _RUN_CACHE, ignore_errors=True)
+os.environ["DDECONT_CACHE_DIR"] = _RUN_CACHE
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 

@@ -261,7 +261,9 @@ def test_planar_ode(tmp_path, capsys, kk, c):
         assert g == pytest.approx(w, abs=1e-9)
 
 
-def test_larger_system_shows_progress_and_is_right(tmp_path, capsys):
+def test_larger_system_shows_progress_and_is_right(tmp_path, capsys, cache):
+    """A cold derivation (private, empty cache) of a five-variable system prints its two
+    progress lines; the determinant matches the circulant closed form."""
     import sympy as sp
     n = 5
     vs = ", ".join(f'"x{i}"' for i in range(n))
