@@ -317,15 +317,52 @@ def frequencies_figure(d, spectra=None):
     return fig
 
 
-def save_diagram_figures(d, out, formats=("png",), spectra=None) -> list[str]:
+#: The figures of :func:`save_diagram_figures`: ``(file name, relative drawing cost)``; the
+#: costs (CPU seconds of a 300 dpi PNG, about 0.22, 0.23 and 0.31) balance the workers.
+DIAGRAM_FIGURES = (("stability_diagram", 1.0), ("appendix_zoom", 1.0), ("frequencies", 1.4))
+
+
+def _warm_up() -> None:
+    """Load the drawing machinery every figure needs once, before workers fork (they inherit)."""
+    import importlib
+
+    for mod in ("matplotlib.figure", "matplotlib.backends.backend_agg", "PIL.PngImagePlugin"):
+        importlib.import_module(mod)
+
+
+def _figure_job(name, d, spectra, base, formats):
+    """Draw figure ``name`` of ``d`` and write it to ``base.FMT``; returns the paths."""
+    make = {"stability_diagram": stability_diagram_figure, "appendix_zoom": appendix_zoom_figure,
+            "frequencies": lambda x: frequencies_figure(x, spectra)}[name]
+    return lambda: save(make(d), base, formats)
+
+
+def save_diagram_figures(d, out, formats=("png",), spectra=None, workers=None) -> list[str]:
     """Write ``stability_diagram``, ``appendix_zoom`` and ``frequencies`` to ``out`` in each format.
 
-    ``spectra``: records of ``ddecont spectra`` overlaid on ``frequencies``.
+    ``spectra``: records of ``ddecont spectra`` overlaid on ``frequencies``.  The three
+    figures are independent and are drawn side by side in forked processes where cores allow
+    (:func:`~ddecont.plotting.workers.draw_jobs`; ``workers=1``: one after another here); the
+    files are the same either way, each written atomically.  Every target is checked before
+    the first is drawn.  Returns the paths in the order figure by figure, format by format.
     """
+    from .._io import check_output_path
+    from .style import check_formats
+    from .workers import draw_jobs
+
+    fmts = check_formats(formats)
+    d = _as_dict(d)
     os.makedirs(os.fspath(out), exist_ok=True)
-    paths = []
-    for name, make in (("stability_diagram", stability_diagram_figure),
-                       ("appendix_zoom", appendix_zoom_figure),
-                       ("frequencies", lambda x: frequencies_figure(x, spectra))):
-        paths += save(make(d), os.path.join(os.fspath(out), name), formats)
-    return paths
+    bases = [os.path.join(os.fspath(out), name) for name, _ in DIAGRAM_FIGURES]
+    for base in bases:
+        for fmt in fmts:
+            check_output_path(f"{base}.{fmt}")
+    weights = [w * (1.3 if name == "frequencies" and spectra else 1.0) * len(fmts)
+               for name, w in DIAGRAM_FIGURES]
+    if workers is None or int(workers) > 1:
+        _warm_up()
+    jobs = [_figure_job(name, d, spectra, base, fmts)
+            for (name, _), base in zip(DIAGRAM_FIGURES, bases)]
+    done = draw_jobs(jobs, weights=weights, workers=workers,
+                     labels=[f"{base}.{fmts[0]}" for base in bases])
+    return [p for paths in done for p in paths]

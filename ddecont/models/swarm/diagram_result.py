@@ -99,12 +99,15 @@ class StabilityDiagram(JsonResult):
                              f"or double-hopf-frequency")
         return fn(self, ax=ax)
 
-    def save_figures(self, out, formats=("png",), spectra=None) -> list[str]:
+    def save_figures(self, out, formats=("png",), spectra=None, workers=None) -> list[str]:
         """Write ``stability_diagram``, ``appendix_zoom`` and ``frequencies`` in each format.
 
-        ``spectra``: records of ``ddecont spectra`` (Fig. 2's red circles and insets)."""
+        ``spectra``: records of ``ddecont spectra`` (Fig. 2's red circles and insets);
+        ``workers``: processes drawing the figures at once (default: one per core, at most
+        three; 1: one after another), see :func:`ddecont.plotting.save_diagram_figures`."""
         from ... import plotting
 
-        return plotting.save_diagram_figures(self, out, formats, spectra=spectra)
+        return plotting.save_diagram_figures(self, out, formats, spectra=spectra,
+                                             workers=workers)
 
 
