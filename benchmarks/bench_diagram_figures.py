@@ -13,7 +13,9 @@ for byte.
 ``resume`` and ``diagram``: the whole command as a fresh process, ``ddecont diagram --out
 TMP --no-progress``, with the curves reused (``--resume``: start-up and figures only) and
 computed (a new folder each run), for the tree this file lives in ("after") and for
-``--before`` (another checkout, e.g. the main one at the base commit), alternately.
+``--before`` (another checkout, e.g. the main one at the base commit), alternately; with the
+curves computed also "after+prefetch": the command with ``stability_diagram(...,
+prefetch=warm_up)`` (matplotlib loads in a thread while the curve workers run).
 Prints the cores and ``uptime``'s load averages before and after: the machine may be shared,
 so compare figures taken at similar load only.
 """
@@ -50,17 +52,30 @@ print(json.dumps({"wall": t1 - t0, "cpu": cpu}))
 """
 
 
+#: ``ddecont ARGV`` with the CLI passing ``prefetch=warm_up`` to ``stability_diagram`` (the
+#: figure code loads in a thread while the curve workers run): the proposed CLI change.
+PREFETCH = r"""
+import functools, sys
+import ddecont.models.swarm.diagram as D
+from ddecont.plotting.swarm import warm_up
+D.stability_diagram = functools.partial(D.stability_diagram, prefetch=warm_up)
+from ddecont.cli import main
+sys.exit(main(sys.argv[1:]))
+"""
+
+
 def _env(tree):
     env = dict(os.environ, PYTHONPATH=tree, MPLBACKEND="Agg")
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # as installed: byte-code cached after warm-up
     return env
 
 
-def _whole(tree, argv):
+def _whole(tree, argv, prefetch=False):
     """Wall and CPU seconds of ``python -m ddecont ARGV`` run from ``tree``."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    r = subprocess.run([sys.executable, "-m", "ddecont", *argv], env=_env(tree), cwd=tree,
+    cmd = ["-c", PREFETCH] if prefetch else ["-m", "ddecont"]
+    r = subprocess.run([sys.executable, *cmd, *argv], env=_env(tree), cwd=tree,
                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -83,7 +98,7 @@ def _draw(json_path, out, workers):
 
 def _row(name, samples):
     walls, cpus = [s[0] for s in samples], [s[1] for s in samples]
-    print(f"  {name:<28} wall min {min(walls):6.3f} s  median {statistics.median(walls):6.3f} s"
+    print(f"  {name:<22} wall min {min(walls):6.3f} s  median {statistics.median(walls):6.3f} s"
           f"   cpu min {min(cpus):6.3f} s  median {statistics.median(cpus):6.3f} s")
 
 
@@ -110,19 +125,21 @@ def bench_draw(tmp, repeats):
 
 
 def bench_whole(tmp, repeats, before, resume):
-    trees = [("after", ROOT)] + ([("before", before)] if before else [])
-    res = {name: [] for name, _ in trees}
+    trees = [("after", ROOT, False)] + ([] if resume else [("after+prefetch", ROOT, True)]) \
+        + ([("before", before, False)] if before else [])
+    res = {name: [] for name, _, _ in trees}
     for k in range(repeats):
-        for name, tree in trees:
-            out = os.path.join(tmp, f"{name}-resume" if resume else f"{name}-{k}")
+        for name, tree, pre in trees:
+            base = name.split("+")[0]
+            out = os.path.join(tmp, f"{base}-resume" if resume else f"{name}-{k}")
             res[name].append(_whole(tree, ["diagram", "--out", out, "--no-progress"]
-                                    + (["--resume"] if resume else [])))
+                                    + (["--resume"] if resume else []), prefetch=pre))
             if not resume:
                 shutil.rmtree(out, ignore_errors=True)
     what = "curves reused (--resume)" if resume else "curves computed (new folder)"
     print(f"whole `ddecont diagram --out DIR`, {what}:")
-    for name, tree in trees:
-        _row(f"{name} ({tree})", res[name])
+    for name, tree, _ in trees:
+        _row(f"{name} ({os.path.basename(tree)})", res[name])
 
 
 def main(argv=None):

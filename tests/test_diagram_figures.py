@@ -231,3 +231,24 @@ def test_shares_partition_the_jobs_within_grahams_bound_of_the_best_split():
     # the diagram's three figures on two cores: frequencies alone, the other two together
     assert workers.shares([1.0, 1.0, 1.4], 2) == [[2], [0, 1]]
     assert math.isclose(_makespan([1.0, 1.0, 1.4], [[2], [0, 1]]), 2.0)
+
+
+@needs_fork
+def test_prefetch_runs_in_a_thread_here_while_workers_compute_the_curves():
+    import threading
+
+    calls = []
+
+    def prefetch():
+        calls.append((os.getpid(), threading.current_thread() is threading.main_thread()))
+        plotting.warm_up()
+        raise RuntimeError("dropped: the figures load it again")
+
+    plain = stability_diagram(curve_function=synthetic_curve, progress=False, workers=1,
+                              prefetch=prefetch)
+    assert calls == []  # curves computed here: nothing to overlap with
+    par = stability_diagram(curve_function=synthetic_curve, progress=False, workers=2,
+                            prefetch=prefetch)
+    assert calls == [(os.getpid(), False)]
+    assert "matplotlib.backends.backend_agg" in sys.modules
+    assert par.curves == plain.curves and par.errors == plain.errors == {}

@@ -2,7 +2,8 @@
 
 Submodules: :mod:`.style` (colours, sizes, saving), :mod:`.swarm` (Fig. 1a, Fig. 2 and the
 appendix figure of Hindes et al.), :mod:`.simulation` (snapshots, order parameters, Fig. 1b),
-:mod:`.models` (model-file branches and curves).
+:mod:`.models` (model-file branches and curves), :mod:`.workers` (independent figures drawn
+in parallel processes).
 Names are imported lazily so that ``import ddecont.plotting`` does not load matplotlib.
 """
 
@@ -14,7 +15,7 @@ _EXPORTS = {
     "plot_stability_diagram": "swarm", "plot_appendix_zoom": "swarm",
     "plot_ring_frequency": "swarm", "plot_double_hopf_frequency": "swarm",
     "stability_diagram_figure": "swarm", "appendix_zoom_figure": "swarm",
-    "frequencies_figure": "swarm", "save_diagram_figures": "swarm",
+    "frequencies_figure": "swarm", "save_diagram_figures": "swarm", "warm_up": "swarm",
     "COLORS": "style", "COLUMN_WIDTH": "style", "FORMATS": "style", "figure": "style",
     "save": "style",
     "plot_snapshot": "simulation", "plot_order_parameters": "simulation",

@@ -18,7 +18,7 @@ from .style import (COLORS, COLUMN_WIDTH, MARKERS, RC, SPECIAL_LABELS, axes_or_n
 __all__ = ["plot_stability_diagram", "plot_appendix_zoom", "plot_ring_frequency",
            "plot_double_hopf_frequency", "stability_diagram_figure", "appendix_zoom_figure",
            "frequencies_figure", "save_diagram_figures", "plot_spectra_points",
-           "plot_spectrum_inset"]
+           "plot_spectrum_inset", "warm_up", "DIAGRAM_FIGURES"]
 
 CURVE_LABELS = {
     "ring-hopf": "ring: Hopf",
@@ -322,12 +322,25 @@ def frequencies_figure(d, spectra=None):
 DIAGRAM_FIGURES = (("stability_diagram", 1.0), ("appendix_zoom", 1.0), ("frequencies", 1.4))
 
 
-def _warm_up() -> None:
-    """Load the drawing machinery every figure needs once, before workers fork (they inherit)."""
+def warm_up(mathtext: bool = True) -> None:
+    """Load the drawing machinery every figure here needs: matplotlib's figure, the Agg canvas,
+    the PNG writer and (``mathtext``) the parser of the ``$a$``, ``$\\tau$`` labels.
+
+    Drawing loads all of it anyway; loading it first, once, lets worker processes inherit it
+    (:func:`save_diagram_figures`) or a thread load it while the curves are computed
+    (``stability_diagram(prefetch=warm_up)``).
+    """
     import importlib
 
     for mod in ("matplotlib.figure", "matplotlib.backends.backend_agg", "PIL.PngImagePlugin"):
         importlib.import_module(mod)
+    if mathtext:
+        import matplotlib as mpl
+        from matplotlib.font_manager import FontProperties
+        from matplotlib.mathtext import MathTextParser
+
+        with mpl.rc_context(RC):
+            MathTextParser("agg").parse(r"$\tau$", dpi=72, prop=FontProperties(size=9))
 
 
 def _figure_job(name, d, spectra, base, formats):
@@ -360,7 +373,7 @@ def save_diagram_figures(d, out, formats=("png",), spectra=None, workers=None) -
     weights = [w * (1.3 if name == "frequencies" and spectra else 1.0) * len(fmts)
                for name, w in DIAGRAM_FIGURES]
     if workers is None or int(workers) > 1:
-        _warm_up()
+        warm_up()
     jobs = [_figure_job(name, d, spectra, base, fmts)
             for (name, _), base in zip(DIAGRAM_FIGURES, bases)]
     done = draw_jobs(jobs, weights=weights, workers=workers,

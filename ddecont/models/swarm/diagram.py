@@ -65,7 +65,7 @@ def _check(m, alpha, beta, a_min, a_max, tau_max, kinds) -> dict:
 def stability_diagram(m=1.0, alpha=1.0, beta=1.0, a_min=DEFAULT_RANGE["a_min"],
                       a_max=DEFAULT_RANGE["a_max"], tau_max=DEFAULT_RANGE["tau_max"], *,
                       out=None, resume=False, progress=True, kinds=KINDS,
-                      curve_function=None, workers=None) -> StabilityDiagram:
+                      curve_function=None, workers=None, prefetch=None) -> StabilityDiagram:
     """Compute every curve and special point of the swarm's stability diagram.
 
     Parameters
@@ -93,6 +93,10 @@ def stability_diagram(m=1.0, alpha=1.0, beta=1.0, a_min=DEFAULT_RANGE["a_min"],
         Curves are computed in parallel only for a module-level ``curve_function``
         (the default); each curve is the same deterministic computation as in a
         serial run, so the result is identical, and each is written when it finishes.
+    prefetch : callable, optional
+        Run in a thread of this process while worker processes compute the curves, e.g.
+        :func:`ddecont.plotting.swarm.warm_up` (loading the figure code meanwhile); not run
+        when the curves are computed in this process (it would only compete with them).
 
     Returns
     -------
@@ -108,7 +112,8 @@ def stability_diagram(m=1.0, alpha=1.0, beta=1.0, a_min=DEFAULT_RANGE["a_min"],
     curves, timings, todo = resumed(kinds, p, cdir, resume, progress)
     errors = {}
     tag = lambda i: f"[{i + 1}/{len(kinds)}]"  # noqa: E731
-    for i, kind, req, path, res in run_curves(curve_function, p, todo, workers, progress, tag):
+    for i, kind, req, path, res in run_curves(curve_function, p, todo, workers, progress, tag,
+                                                 prefetch):
         if res[0] == "error":
             errors[kind] = res[1]
             say(progress, f"{tag(i)} {kind}: FAILED ({res[2]})")

@@ -127,8 +127,32 @@ def _preload() -> None:
     rotating_functions()
 
 
-def run_curves(fn, p, todo, workers, progress, tag):
-    """Yield ``(i, kind, request, path, result)`` for each curve of ``todo``, as they finish."""
+def _background(prefetch):
+    """Start ``prefetch()`` in a daemon thread (None without one).
+
+    An exception there is dropped on purpose: prefetching only loads early what the caller
+    loads later anyway, and that later load raises the same error where it matters."""
+    if prefetch is None:
+        return None
+    import threading
+
+    def run():
+        try:
+            prefetch()
+        except Exception:  # noqa: BLE001 - see the docstring
+            pass
+
+    t = threading.Thread(target=run, name="ddecont-prefetch", daemon=True)
+    t.start()
+    return t
+
+
+def run_curves(fn, p, todo, workers, progress, tag, prefetch=None):
+    """Yield ``(i, kind, request, path, result)`` for each curve of ``todo``, as they finish.
+
+    ``prefetch``: a callable run in a thread of this process while worker processes compute
+    the curves (started once they are forked, finished before the last result is yielded);
+    not run when the curves are computed here."""
     import multiprocessing
 
     n = len(todo)
@@ -149,7 +173,11 @@ def run_curves(fn, p, todo, workers, progress, tag):
         for i, kind, req, path in todo:
             say(progress, f"{tag(i)} {kind}: computing ... (parallel, {workers} workers)")
             futs[pool.submit(_curve_job, fn, kind, p)] = (i, kind, req, path)
-        for fut in as_completed(futs):
+        warm = _background(prefetch)  # the workers are forked at the first submit
+        done = as_completed(futs)
+        for k, fut in enumerate(done):
+            if k == len(futs) - 1 and warm is not None:
+                warm.join()
             yield (*futs[fut], fut.result())
 
 
