@@ -370,10 +370,9 @@ def save_diagram_figures(d, out, formats=("png",), spectra=None, workers=None) -
     for base in bases:
         for fmt in fmts:
             check_output_path(f"{base}.{fmt}")
-    weights = [w * (1.3 if name == "frequencies" and spectra else 1.0) * len(fmts)
+    weights = [w * (1.3 if name == "frequencies" and spectra else 1.0)  # + insets
                for name, w in DIAGRAM_FIGURES]
-    if workers is None or int(workers) > 1:
-        warm_up()
+    warm_up()  # before workers fork: they inherit it (serially: loaded at the first draw anyway)
     jobs = [_figure_job(name, d, spectra, base, fmts)
             for (name, _), base in zip(DIAGRAM_FIGURES, bases)]
     done = draw_jobs(jobs, weights=weights, workers=workers,

@@ -115,9 +115,21 @@ def _cores() -> int:
         return os.cpu_count() or 1
 
 
+#: Modules the curves load on first use, loaded before the workers fork so that each does
+#: not load its own copy (``scipy.optimize``, for ``brentq``, is about 0.5 s of CPU a copy).
+PRELOAD_MODULES = ("scipy.optimize", "ddecont.roots.crossing", "ddecont.models.swarm.ring_result",
+                   "ddecont.models.swarm.states", "ddecont.models.swarm.boundary")
+
+
 def _preload() -> None:
-    """Load the cached numeric functions once, before the workers fork (they inherit them)."""
+    """Load the cached numeric functions and the modules the curves use once, before the
+    workers fork (they inherit them)."""
+    import importlib
+
     from .characteristic import FAMILIES, characteristic_function
+
+    for mod in PRELOAD_MODULES:
+        importlib.import_module(mod)
     from .ring_curves import ring_pq
     from .rotating_curves import rotating_functions
 
