@@ -252,3 +252,26 @@ def test_prefetch_runs_in_a_thread_here_while_workers_compute_the_curves():
     assert calls == [(os.getpid(), False)]
     assert "matplotlib.backends.backend_agg" in sys.modules
     assert par.curves == plain.curves and par.errors == plain.errors == {}
+
+
+@needs_fork
+def test_an_interrupt_here_stops_and_reaps_the_workers(tmp_path):
+    import time
+
+    me, where = os.getpid(), tmp_path / "child"
+
+    def job(k):
+        if os.getpid() != me:
+            where.write_text(str(os.getpid()))
+            time.sleep(60)
+            (tmp_path / "finished").write_text("")
+            return k
+        while not where.exists():  # the child is running: now Ctrl-C here
+            time.sleep(0.01)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        workers.draw_jobs([lambda k=k: job(k) for k in range(2)], workers=2)
+    assert not (tmp_path / "finished").exists()  # stopped, not waited for
+    with pytest.raises(ProcessLookupError):  # terminated and reaped, no zombie left
+        os.kill(int(where.read_text()), 0)

@@ -81,7 +81,10 @@ def _child(jobs, share, conn) -> None:
     """Body of a worker process: run ``share``, send its outcomes, never raise."""
     import signal
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the caller handles Ctrl-C and stops us
+    try:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # the caller handles Ctrl-C, stops us
+    except ValueError:  # pragma: no cover - not the main thread of this process
+        pass
     try:
         out = [(i, st, _portable(v) if st == "error" else v) for i, st, v in _run_share(jobs, share)]
         conn.send(out)
