@@ -329,6 +329,11 @@ def warm_up(mathtext: bool = True) -> None:
     Drawing loads all of it anyway; loading it first, once, lets worker processes inherit it
     (:func:`save_diagram_figures`) or a thread load it while the curves are computed
     (``stability_diagram(prefetch=warm_up)``).
+
+    Parameters
+    ----------
+    mathtext : bool
+        Also build matplotlib's mathtext parser (about 0.05 s).
     """
     import importlib
 

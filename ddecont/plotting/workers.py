@@ -41,8 +41,20 @@ def can_fork() -> bool:
 def shares(weights, n: int) -> list[list[int]]:
     """Split job indices into ``n`` shares of nearly equal total weight.
 
-    Longest job first, each to the lightest share so far (ties: the lower share); each share
-    lists its jobs in ascending order.  Empty shares are dropped.
+    Longest job first, each to the lightest share so far (ties: the lower share): the
+    longest-processing-time rule, within 4/3 of the best split.
+
+    Parameters
+    ----------
+    weights : sequence of float
+        Relative cost of each job.
+    n : int
+        Number of shares wanted.
+
+    Returns
+    -------
+    list of list of int
+        The shares, each in ascending job order; empty ones dropped.
     """
     loads, out = [0.0] * n, [[] for _ in range(n)]
     for i in sorted(range(len(weights)), key=lambda j: (-float(weights[j]), j)):
