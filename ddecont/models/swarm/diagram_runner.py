@@ -2,8 +2,12 @@
 
 Each curve kind is one deterministic computation (:func:`_curve_job`); :func:`_run_curves`
 runs the kinds to do serially or, for a module-level curve function, in forked worker
-processes, and yields each result as it finishes.  :func:`_load_cached` reads a resume record
-``out/curves/KIND.json`` back (validated; a damaged one is recomputed with a warning).
+processes, and yields each result as it finishes.  Before the workers fork, the parent loads
+the characteristic functions and the modules the curves use (:data:`PRELOAD_MODULES`) once,
+so that the workers inherit them instead of each loading its own copy; while they compute,
+an optional ``prefetch`` callable runs in a thread of the parent.  :func:`_load_cached` reads
+a resume record ``out/curves/KIND.json`` back (validated; a damaged one is recomputed with a
+warning).
 """
 
 from __future__ import annotations
