@@ -98,7 +98,8 @@ def _child(jobs, share, conn) -> None:
     except ValueError:  # pragma: no cover - not the main thread of this process
         pass
     try:
-        out = [(i, st, _portable(v) if st == "error" else v) for i, st, v in _run_share(jobs, share)]
+        out = [(i, st, _portable(v) if st == "error" else v)
+               for i, st, v in _run_share(jobs, share)]
         conn.send(out)
     except BaseException:  # noqa: BLE001 - an unsendable answer: the caller reports a death
         os._exit(3)
