@@ -1,0 +1,394 @@
+"""A user's own models, second round: the whole CLI workflow, every number checked independently.
+
+Two model files in ``examples/models/`` that the other examples do not cover:
+
+* ``pyragas_stuart_landau.toml``: Pyragas control of a Stuart-Landau oscillator near a subcritical
+  Hopf bifurcation (Fiedler, Flunkert, Georgi, Hoevel & Schoell, PRL 98 (2007) 114101),
+  ``z' = (mu + i) z + (1 + i gamma)|z|^2 z + b0 e^{i beta} (z(t - tau) - z)`` in real form;
+* ``neuron_ring3.toml``: a ring of three neurons with self- and coupling delays and a bias:
+  three variables, two delays, an equilibrium with no closed form, a Z3-symmetric spectrum.
+
+The independent values are computed here, never from ddecont.  Pyragas: the roots about
+``z = 0`` by Lambert W (``f(lam) = lam - mu - i + B (1 - e^{-lam tau})``, ``B = b0 e^{i beta}``,
+and its conjugate); Hopf points, curves and the first Lyapunov coefficient in closed form
+(``z = 0`` is S1-equivariant and the nonlinearity is cubic, so ``c1 = 2 (1 + i gamma)/f'(i w)``
+in DDE-BIFTOOL's normalisation, itself checked against the generic normal-form formula of
+``test_user_workflows`` that is validated on Wright's equation); every periodic orbit is a
+rotating wave ``r e^{i W t}`` with ``(r^2, W)`` from two scalar equations, and its Floquet
+multipliers are ``e^{sigma T}`` over the roots ``sigma`` of the rotating-frame linearisation (an
+autonomous linear DDE; roots by our own Chebyshev collocation polished by ``mpmath.findroot``);
+the transcritical point of Fiedler et al. is ``b0 = -1/(T (cos beta + gamma sin beta))``.
+Ring: the equilibrium by ``brentq``, roots by dense collocation of the 3 x 3 system (and each
+lies on one circulant factor ``lam + 1 - a s e^{-lam tau_s} - b s e^{2 pi i k/3} e^{-lam
+tau_c}``), Hopf crossings of lines in closed form per factor, ``l1`` by the generic formula,
+orbits against our own RK4 integration (period, amplitude, the third-of-a-period phase lag).
+"""
+
+import functools
+import json
+import os
+from contextlib import redirect_stderr, redirect_stdout
+from io import StringIO
+
+import mpmath
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq
+from scipy.special import lambertw
+
+from ddecont.cli import main
+from test_user_workflows import (HandModel, assert_same_roots, period_and_range,
+                                 polyline_crossings, rk4_interp, winding_count)
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+MODELS = os.path.join(ROOT, "examples", "models")
+PYRAGAS = os.path.join(MODELS, "pyragas_stuart_landau.toml")
+RING = os.path.join(MODELS, "neuron_ring3.toml")
+
+
+def _run(args, json_=True):
+    out, err = StringIO(), StringIO()
+    with redirect_stdout(out), redirect_stderr(err):
+        rc = main(args + (["--json"] if json_ else []))
+    return rc, out.getvalue(), err.getvalue()
+
+
+def _cli(args):
+    rc, out, err = _run(args)
+    assert rc == 0, err
+    return json.loads(out)
+
+
+# ============================================================================ Pyragas control
+MU, GAM, BETA = -0.02, -10.0, np.pi / 4
+W0 = 1 - GAM * MU                                      # frequency of the uncontrolled orbit
+T0 = 2 * np.pi / W0                                    # the Pyragas delay (the file's tau)
+R0 = np.sqrt(-MU)                                      # its radius
+
+
+def pyr_roots(b0, tau, kmax=12, mu=MU):
+    """Every root of f and of its conjugate with |branch| <= kmax (Lambert W)."""
+    B = b0 * np.exp(1j * BETA)
+    c = mu + 1j - B
+    z = [c + complex(lambertw(B * tau * np.exp(-c * tau), k)) / tau for k in range(-kmax, kmax + 1)]
+    z += [w.conjugate() for w in z]
+    return sorted(z, key=lambda w: (-w.real, -w.imag))
+
+
+def pyr_f(lam, b0, tau):
+    B = b0 * np.exp(1j * BETA)
+    return lam - MU - 1j + B * (1 - np.exp(-lam * tau))
+
+
+def pyr_l1(b0, tau, w):
+    """l1 of the Hopf point with root i w of f (w of either sign): Re(2 (1 + i gamma)/f'(i w))/|w|."""
+    fp = 1 + b0 * np.exp(1j * BETA) * tau * np.exp(-1j * w * tau)
+    return float((2 * (1 + 1j * GAM) / fp).real / abs(w))
+
+
+def pyr_hopf_b0(tau, wlo=-3.0, whi=3.0):
+    """Hopf points (b0 > 0, w) of z = 0 at fixed tau: Re and Im of f(i w) = 0 give
+    b0 = -mu/(cos(beta - w tau) - cos beta) and w = 1 + b0 (sin(beta - w tau) - sin beta)."""
+    b0of = lambda w: -MU / (np.cos(BETA - w * tau) - np.cos(BETA))
+    G = lambda w: 1 + b0of(w) * (np.sin(BETA - w * tau) - np.sin(BETA)) - w
+    ws = np.linspace(wlo, whi, 60001)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gv = G(ws)
+    out = []
+    for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]:
+        if np.isfinite(gv[i]) and np.isfinite(gv[i + 1]) and abs(gv[i] - gv[i + 1]) < 1:
+            w = brentq(G, ws[i], ws[i + 1], xtol=1e-15)
+            if b0of(w) > 0:
+                out.append((b0of(w), w))
+    return sorted(out)
+
+
+def pyr_hopf_tau(b0, lo, hi):
+    """Hopf points (tau, |w|) of z = 0 at fixed b0: |i(w - 1) - mu + B| = b0 gives
+    w = 1 - b0 sin beta +- sqrt(b0^2 - (b0 cos beta - mu)^2), then e^{-i w tau} = (i w - mu - i + B)/B."""
+    B = b0 * np.exp(1j * BETA)
+    disc = b0 ** 2 - (b0 * np.cos(BETA) - MU) ** 2
+    if disc < 0:
+        return []
+    out = []
+    for w in {1 - b0 * np.sin(BETA) + s * np.sqrt(disc) for s in (1, -1)}:
+        per = 2 * np.pi / abs(w)
+        base = (-np.angle((1j * w - MU - 1j + B) / B) / w) % per
+        out += [(base + j * per, abs(w)) for j in range(200) if lo <= base + j * per <= hi]
+    return sorted(out)
+
+
+def pyr_hand(b0, tau):
+    """The real two-variable model typed in again (for the generic normal-form formula)."""
+    X0, Y0, X1, Y1 = sp.symbols("X0 Y0 X1 Y1")
+    cb, sb, r2 = np.cos(BETA), np.sin(BETA), X0 ** 2 + Y0 ** 2
+    fx = MU * X0 - Y0 + (X0 - GAM * Y0) * r2 + b0 * (cb * (X1 - X0) - sb * (Y1 - Y0))
+    fy = X0 + MU * Y0 + (GAM * X0 + Y0) * r2 + b0 * (sb * (X1 - X0) + cb * (Y1 - Y0))
+    return HandModel([fx, fy], [[X0, Y0], [X1, Y1]], [tau], [0.0, 0.0])
+
+
+def rotating_wave(b0, tau, W_guess, width=0.02):
+    """The rotating wave z = r e^{i W t} nearest W_guess: 0 = mu + r^2 + b0 (cos(beta - W tau) - cos beta),
+    W = 1 + gamma r^2 + b0 (sin(beta - W tau) - sin beta).  Returns (r^2, W)."""
+    rho = lambda W: -MU - b0 * (np.cos(BETA - W * tau) - np.cos(BETA))
+    G = lambda W: 1 + GAM * rho(W) + b0 * (np.sin(BETA - W * tau) - np.sin(BETA)) - W
+    ws = np.linspace(W_guess - width, W_guess + width, 801)
+    gv = G(ws)
+    i = min(np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0], key=lambda i: abs(ws[i] - W_guess))
+    W = brentq(G, ws[i], ws[i + 1], xtol=1e-15)
+    return rho(W), W
+
+
+def _rot(c):                                           # u -> c u as a real 2 x 2 matrix
+    return np.array([[c.real, -c.imag], [c.imag, c.real]])
+
+
+def _conj(c):                                          # u -> c conj(u)
+    return np.array([[c.real, c.imag], [c.imag, -c.real]])
+
+
+def rotating_wave_multipliers(b0, tau, rho, W, n=6):
+    """Floquet multipliers of z = r e^{i W t}: with z = e^{i W t}(r + u),
+    u' = (mu + i - i W + 2 rho (1 + i gamma) - B) u + rho (1 + i gamma) conj(u) + B e^{-i W tau} u(t - tau),
+    an autonomous linear DDE; mu_k = exp(sigma_k 2 pi/W) over its roots sigma_k.  Returns the n
+    non-trivial ones of largest modulus (the trivial sigma = 0, the phase, removed)."""
+    B = b0 * np.exp(1j * BETA)
+    A0 = _rot(MU + 1j - 1j * W + 2 * rho * (1 + 1j * GAM) - B) + _conj(rho * (1 + 1j * GAM))
+    A1 = _rot(B * np.exp(-1j * W * tau))
+    P0, Q0, P1, Q1 = sp.symbols("P0 Q0 P1 Q1")
+    ex = [A0[i, 0] * P0 + A0[i, 1] * Q0 + A1[i, 0] * P1 + A1[i, 1] * Q1 for i in range(2)]
+    sig = HandModel(ex, [[P0, Q0], [P1, Q1]], [tau], [0.0, 0.0]).collocation_roots(N=80)
+    assert min(abs(s) for s in sig) < 1e-9               # the phase shift
+    mus = [np.exp(s * 2 * np.pi / W) for s in sig if abs(s) > 1e-9]
+    return sorted(mus, key=lambda m: -abs(m))[:n]
+
+
+def test_pyragas_l1_closed_form_equals_generic_formula():
+    """c1 = 2 (1 + i gamma)/f'(i w) against the generic DDE normal-form formula (validated on
+    Wright's equation in test_user_workflows) at each Hopf point of z = 0 at tau = T."""
+    pts = pyr_hopf_b0(T0)
+    assert len(pts) >= 3
+    for b0, w in pts[:3]:
+        assert pyr_l1(b0, T0, w) == pytest.approx(pyr_hand(b0, T0).l1(abs(w)), rel=1e-10)
+
+
+@pytest.mark.parametrize("b0,tau", [(0.15, None), (0.05, 3.0), (0.5, 12.0)])
+def test_pyragas_stability_against_lambert_w(b0, tau):
+    args = ["model", "stability", PYRAGAS, "--set", f"b0={b0}", "--n-roots", "6"]
+    args += [] if tau is None else ["--set", f"tau={tau}"]
+    d = _cli(args)
+    ref = pyr_roots(b0, T0 if tau is None else tau)
+    assert d["equilibrium"] == {"x": 0.0, "y": 0.0}
+    assert d["unstable"] == sum(z.real > 0 for z in ref) and d["stable"] == (d["unstable"] == 0)
+    assert_same_roots([complex(*z) for z in d["rightmost"]], ref[:6], 1e-9)
+
+
+def test_pyragas_stability_text_output_and_alias():
+    """Without --json the same certified count is printed; ``stability --model`` is the same."""
+    rc, out, err = _run(["stability", "--model", PYRAGAS, "--n-roots", "2"], json_=False)
+    assert rc == 0, err
+    n = sum(z.real > 0 for z in pyr_roots(0.15, T0))
+    assert n == 2 and "unstable" in out and str(n) in out
+    z = pyr_roots(0.15, T0)[0]
+    assert f"{z.real:.6g}"[:6] in out or f"{z.real:.4f}" in out, out
+
+
+def test_pyragas_hopf_points_in_b0_closed_form():
+    d = _cli(["model", "equilibria", PYRAGAS, "--free", "b0", "--range", "b0", "0", "0.5", "--quiet"])
+    assert d["status"] == "completed"
+    assert all(pt["x"] == 0 and pt["y"] == 0 for pt in d["points"])
+    hopf = [s for s in d["special_points"] if s["type"] == "hopf"]
+    ref = [(b, w) for b, w in pyr_hopf_b0(T0) if b <= 0.5]
+    assert len(hopf) == len(ref) >= 1
+    for s, (b, w) in zip(sorted(hopf, key=lambda s: s["b0"]), ref):
+        assert s["b0"] == pytest.approx(b, rel=1e-10) and s["omega"] == pytest.approx(abs(w), rel=1e-10)
+        assert s["l1"] == pytest.approx(pyr_l1(b, T0, w), rel=1e-7)
+        assert s["criticality"] == ("subcritical" if pyr_l1(b, T0, w) > 0 else "supercritical")
+        for side, db in (("unstable_before", -1e-4), ("unstable_after", 1e-4)):
+            assert s[side] == sum(z.real > 0 for z in pyr_roots(b + db, T0))
+
+
+def test_pyragas_normal_form_to_30_digits():
+    """The first Hopf point in b0 at tau = T, solved here in mpmath (Re, Im of f(i w) = 0)."""
+    nf = _cli(["model", "normal-form", PYRAGAS, "--free", "b0", "--omega", "0.93", "--set", "b0=0.07",
+               "--digits", "30"])
+    mpmath.mp.dps = 40
+    # the file's numbers are the doubles they are (mu = -0.02 is -0.02000000000000000042...)
+    mu, beta, tau = (mpmath.mpf(v) for v in (MU, 0.7853981633974483, 7.853981633974483))
+    F = lambda b, w: [mu + b * (mpmath.cos(beta - w * tau) - mpmath.cos(beta)),
+                      1 + b * (mpmath.sin(beta - w * tau) - mpmath.sin(beta)) - w]
+    b, w = mpmath.findroot(F, (mpmath.mpf("0.0752"), mpmath.mpf("0.9296")))
+    assert abs(mpmath.mpf(nf["hopf"]["mp"]["b0"]) - b) < 1e-27
+    assert abs(mpmath.mpf(nf["hopf"]["mp"]["omega"]) - w) < 1e-27
+    B = b * mpmath.expjpi(beta / mpmath.pi)
+    fp = 1 + B * tau * mpmath.exp(-1j * w * tau)
+    l1 = mpmath.re(2 * (1 + 1j * mpmath.mpf(-10)) / fp) / w
+    assert nf["l1"] == pytest.approx(float(l1), rel=1e-10)
+    assert abs(mpmath.mpf(nf["l1_mp"]) - l1) < 1e-25 * abs(l1)
+    assert nf["criticality"] == "subcritical"
+    c1 = complex(2 * (1 + 1j * mpmath.mpf(-10)) / fp)
+    assert complex(*nf["c1"]) == pytest.approx(c1, rel=1e-10)
+    # transversality d lam / d b0 = -e^{i beta} (1 - e^{-i w tau}) / f'(i w), and d lam / d gamma = 0
+    dl = complex(-mpmath.expjpi(beta / mpmath.pi) * (1 - mpmath.exp(-1j * w * tau)) / fp)
+    assert complex(*nf["transversality"]["b0"]) == pytest.approx(dl, rel=1e-9)
+    assert nf["transversality"]["gamma"] == [0, 0]
+
+
+def _pyr_branch_tau(b0, s, j):
+    """tau on the Hopf branch with sign s of the square root and j-th period (nan off it)."""
+    B = b0 * np.exp(1j * BETA)
+    disc = b0 ** 2 - (b0 * np.cos(BETA) - MU) ** 2
+    if disc < 0:
+        return np.nan
+    w = 1 - b0 * np.sin(BETA) + s * np.sqrt(disc)
+    per = 2 * np.pi / abs(w)
+    return (-np.angle((1j * w - MU - 1j + B) / B) / w) % per + j * per
+
+
+def _pyr_branch_of(b0, tau):
+    return min(((s, j) for s in (1, -1) for j in range(8)),
+               key=lambda sj: abs(_pyr_branch_tau(b0, *sj) - tau))
+
+
+def test_pyragas_hopf_curves_turning_points_gh_and_double_hopf():
+    """Box b0 in [0.01, 0.5], tau in [0.5, 15].  Every point solves f(+-i w) = 0; every closed-form
+    crossing of eight lines b0 = const is on a curve; the turning points in b0 are where the root
+    of |i(w - 1) - mu + B| = b0 is double, b0 = -mu/(1 - cos beta); generalized-Hopf points where
+    the closed-form l1 vanishes along the branch; double-Hopf points where two branches cross."""
+    d = _cli(["curve", "hopf", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0", "0.01", "0.5",
+              "--range", "tau", "0.5", "15", "--quiet"])
+    assert d["status"] == "completed" and d["curves"]
+    for curve in d["curves"]:
+        for pt in curve["points"]:
+            r = min(abs(pyr_f(s * 1j * pt["omega"], pt["b0"], pt["tau"])) for s in (1, -1))
+            assert r < 1e-9, pt
+        for pt in curve["points"][::25]:
+            s, j = _pyr_branch_of(pt["b0"], pt["tau"])
+            w = 1 - pt["b0"] * np.sin(BETA) + s * np.sqrt(pt["b0"] ** 2 - (pt["b0"] * np.cos(BETA) - MU) ** 2)
+            assert pt["l1"] == pytest.approx(pyr_l1(pt["b0"], pt["tau"], w), rel=1e-6)
+    hits = 0
+    for v in np.linspace(0.09, 0.49, 8):
+        ref = pyr_hopf_tau(v, 0.5, 15)
+        got = sorted(x for c in d["curves"] for x in polyline_crossings(c["points"], "b0", v, "tau"))
+        assert len(got) == len(ref), (v, got, ref)
+        assert np.allclose(got, ref, atol=5e-3)
+        hits += len(ref)
+    assert hits >= 16
+    sps = {}
+    for s in d["special_points"]:
+        sps.setdefault(s["type"], []).append(s)
+    bt = -MU / (1 - np.cos(BETA))
+    turning = sorted(sps.pop("turning-point"), key=lambda s: s["tau"])
+    ref_t = sorted(t for j in range(8) for t in [_pyr_branch_tau(bt, 1, j)] if 0.5 <= t <= 15)
+    assert len(turning) == len(ref_t) == 3
+    for s, t in zip(turning, ref_t):
+        assert (s["b0"], s["tau"], s["omega"]) == pytest.approx((bt, t, 1 - bt * np.sin(BETA)), abs=1e-8)
+    for s in sps.pop("generalized-hopf"):
+        sg, j = _pyr_branch_of(s["b0"], s["tau"])
+        w = lambda b: 1 - b * np.sin(BETA) + sg * np.sqrt(b * b - (b * np.cos(BETA) - MU) ** 2)
+        l1 = lambda b: pyr_l1(b, _pyr_branch_tau(b, sg, j), w(b))
+        b = brentq(l1, s["b0"] - 2e-3, s["b0"] + 2e-3, xtol=1e-15)
+        assert s["b0"] == pytest.approx(b, abs=1e-10)
+        assert s["tau"] == pytest.approx(_pyr_branch_tau(b, sg, j), abs=1e-8)
+    for s in sps.pop("double-hopf"):
+        (s1, j1), (s2, j2) = [_pyr_branch_of(s["b0"], s["tau"])] * 2
+        cands = sorted(((sg, j) for sg in (1, -1) for j in range(8)),
+                       key=lambda sj: abs(_pyr_branch_tau(s["b0"], *sj) - s["tau"]))[:2]
+        (s1, j1), (s2, j2) = cands
+        b = brentq(lambda b: _pyr_branch_tau(b, s1, j1) - _pyr_branch_tau(b, s2, j2),
+                   s["b0"] - 1e-2, s["b0"] + 1e-2, xtol=1e-15)
+        assert (s["b0"], s["tau"]) == pytest.approx((b, _pyr_branch_tau(b, s1, j1)), abs=1e-8)
+    assert not sps                                     # no other kinds (no folds: det Delta(0) = mu^2 + 1)
+
+
+def test_pyragas_no_fold_curves():
+    """det Delta(0) = |f(0)|^2 = mu^2 + 1 > 0: no real root crosses 0 anywhere."""
+    d = _cli(["curve", "fold", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0", "0.01", "0.5",
+              "--range", "tau", "0.5", "15", "--quiet"])
+    assert d["status"] == "completed" and d["curves"] == [] and d["special_points"] == []
+    assert abs(pyr_f(0.0, 0.3, 5.0)) ** 2 == pytest.approx(MU ** 2 + 1)
+
+
+def _pyr_orbit_checks(pts, tau):
+    """Every orbit point: period 2 pi/W and amplitude 2 r of the rotating wave; multipliers."""
+    for pt in pts:
+        rho, W = rotating_wave(pt["b0"], tau, 2 * np.pi / pt["period"])
+        assert pt["period"] == pytest.approx(2 * np.pi / W, rel=1e-8)
+        assert pt["amplitude"]["x"] == pytest.approx(2 * np.sqrt(rho), rel=1e-7, abs=1e-9)
+        assert pt["amplitude"]["y"] == pytest.approx(2 * np.sqrt(rho), rel=1e-7, abs=1e-9)
+        assert pt["trivial_multiplier_error"] < 1e-8
+    for pt in pts[:: max(1, len(pts) // 3)]:
+        rho, W = rotating_wave(pt["b0"], tau, 2 * np.pi / pt["period"])
+        ref = rotating_wave_multipliers(pt["b0"], tau, rho, W, n=10)
+        got = [complex(*m) for m in pt["multipliers"]]
+        assert len(got) == 6                           # a tie in modulus may cut a pair at the 6th
+        assert np.allclose(np.abs(got), np.abs(ref[:6]), atol=1e-6)
+        for z in got:
+            assert min(abs(z - r) for r in ref) < 1e-6, (z, ref)
+        assert pt["stable"] == (abs(ref[0]) < 1)
+
+
+@functools.lru_cache(maxsize=1)
+def _pyr_orbits_from_hopf():
+    return _cli(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5",
+                 "--max-steps", "31"])
+
+
+BSTAR = -1 / (T0 * (np.cos(BETA) + GAM * np.sin(BETA)))   # Fiedler et al.'s transcritical point
+
+
+def test_pyragas_orbits_from_the_hopf_point_to_the_transcritical_point():
+    """The subcritical branch born at the first Hopf point in b0 (tau = T) is unstable until it
+    meets the Pyragas orbit (radius sqrt(-mu), period T) at b0* = -1/(T (cos beta + gamma sin beta)),
+    where the two exchange stability (Fiedler et al. 2007)."""
+    d = _pyr_orbits_from_hopf()
+    (b_h, w_h), *_ = pyr_hopf_b0(T0)
+    assert d["hopf_points"][0]["value"] == pytest.approx(b_h, rel=1e-10)
+    assert d["hopf_points"][0]["l1"] == pytest.approx(pyr_l1(b_h, T0, w_h), rel=1e-7)
+    pts = d["points"]
+    assert pts[0]["period"] == pytest.approx(2 * np.pi / w_h, rel=1e-3)
+    _pyr_orbit_checks(pts, T0)
+    assert pts[-1]["b0"] < BSTAR < pts[0]["b0"]
+    assert [p["stable"] for p in pts] == [p["b0"] < BSTAR for p in pts]
+
+
+@pytest.mark.xfail(strict=True, reason="model orbits: the real multiplier crossing +1 at Fiedler's "
+                   "transcritical point b0* = 0.020006 (stable flips between two points) is not "
+                   "reported: OrbitRunner.locate ends on its last secant iterate, which near the "
+                   "branch point jumped onto the Pyragas branch (b0 = 0.01867, test value 0.0196), "
+                   "and _events drops any located |g| > 1e-6 as a 'collision off the circle'")
+def test_pyragas_transcritical_point_of_orbits_is_reported():
+    d = _pyr_orbits_from_hopf()
+    bp = [s for s in d["special_points"] if s["kind"] in ("branch_point", "fold")]
+    assert len(bp) == 1 and bp[0]["kind"] == "branch_point"
+    assert bp[0]["b0"] == pytest.approx(BSTAR, abs=1e-5)
+    assert bp[0]["period"] == pytest.approx(T0, rel=1e-5)     # it is the Pyragas orbit
+    assert bp[0]["multiplier"] == pytest.approx([1.0, 0.0], abs=1e-4)
+
+
+@pytest.mark.xfail(strict=True, reason="model orbits --from-simulation: where the simulation decays "
+                   "slowly to a stable equilibrium (Re lam = -0.0065, evenly spaced crossings) the "
+                   "start is accepted, the corrector converges to the constant solution and the "
+                   "'orbits' reported have amplitude 1e-69, stable = true, status completed")
+def test_pyragas_orbit_start_from_a_decaying_simulation_is_refused():
+    """mu = -0.1, gamma = -2 (the Pyragas delay is still 2 pi/0.8): z = 0 is stable at b0 = 0.3
+    (Lambert W) and the default start history decays onto it."""
+    assert -0.01 < pyr_roots(0.3, T0, mu=-0.1)[0].real < 0      # a slow decay
+    rc, out, err = _run(["model", "orbits", PYRAGAS, "--set", "mu=-0.1", "--set", "gamma=-2",
+                         "--free", "b0", "--range", "b0", "0.1", "0.6", "--from-simulation", "0.3",
+                         "--max-steps", "4"])
+    d = json.loads(out)
+    assert d["status"] == "failed" and d["points"] == [], [p["amplitude"] for p in d["points"]]
+    assert "equilibrium" in d["message"]
+
+
+@pytest.mark.xfail(strict=True, reason="model orbits --from-simulation: a simulation that diverges "
+                   "(the default start x* + 0.1 (1, 2) lies outside the subcritical orbit) is reported "
+                   "as 'relative spread of the periods inf', with numpy RuntimeWarnings on stderr")
+def test_pyragas_orbit_start_from_a_diverging_simulation_says_so():
+    rc, out, err = _run(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5",
+                         "--from-simulation", "0.15", "--max-steps", "4"])
+    d = json.loads(out)
+    assert d["status"] == "failed" and "diverge" in d["message"], d["message"]
+    assert "RuntimeWarning" not in err, err
