@@ -353,12 +353,10 @@ def test_pyragas_orbits_from_the_hopf_point_to_the_transcritical_point():
     assert [p["stable"] for p in pts] == [p["b0"] < BSTAR for p in pts]
 
 
-@pytest.mark.xfail(strict=True, reason="model orbits: the real multiplier crossing +1 at Fiedler's "
-                   "transcritical point b0* = 0.020006 (stable flips between two points) is not "
-                   "reported: OrbitRunner.locate ends on its last secant iterate, which near the "
-                   "branch point jumped onto the Pyragas branch (b0 = 0.01867, test value 0.0196), "
-                   "and _events drops any located |g| > 1e-6 as a 'collision off the circle'")
 def test_pyragas_transcritical_point_of_orbits_is_reported():
+    """The real multiplier crossing +1 at b0* is a branch point located on the Pyragas orbit.
+    (It was missed: the secant search ended on an iterate that had jumped onto the Pyragas
+    branch outside the step, and a located |g| > 1e-6 was dropped.)"""
     d = _pyr_orbits_from_hopf()
     bp = [s for s in d["special_points"] if s["kind"] in ("branch_point", "fold")]
     assert len(bp) == 1 and bp[0]["kind"] == "branch_point"
@@ -367,26 +365,24 @@ def test_pyragas_transcritical_point_of_orbits_is_reported():
     assert bp[0]["multiplier"] == pytest.approx([1.0, 0.0], abs=1e-4)
 
 
-@pytest.mark.xfail(strict=True, reason="model orbits --from-simulation: where the simulation decays "
-                   "slowly to a stable equilibrium (Re lam = -0.0065, evenly spaced crossings) the "
-                   "start is accepted, the corrector converges to the constant solution and the "
-                   "'orbits' reported have amplitude 1e-69, stable = true, status completed")
 def test_pyragas_orbit_start_from_a_decaying_simulation_is_refused():
     """mu = -0.1, gamma = -2 (the Pyragas delay is still 2 pi/0.8): z = 0 is stable at b0 = 0.3
-    (Lambert W) and the default start history decays onto it."""
+    (Lambert W) and the default start history decays onto it.  (It was accepted: the slow decay
+    has evenly spaced crossings, the corrector converged to the constant solution, and 'orbits'
+    of amplitude 1e-69 were reported stable with status completed.)"""
     assert -0.01 < pyr_roots(0.3, T0, mu=-0.1)[0].real < 0      # a slow decay
     rc, out, err = _run(["model", "orbits", PYRAGAS, "--set", "mu=-0.1", "--set", "gamma=-2",
                          "--free", "b0", "--range", "b0", "0.1", "0.6", "--from-simulation", "0.3",
                          "--max-steps", "4"])
     d = json.loads(out)
     assert d["status"] == "failed" and d["points"] == [], [p["amplitude"] for p in d["points"]]
-    assert "equilibrium" in d["message"]
+    assert "equilibrium" in d["message"] and "simulation" in d["message"]
 
 
-@pytest.mark.xfail(strict=True, reason="model orbits --from-simulation: a simulation that diverges "
-                   "(the default start x* + 0.1 (1, 2) lies outside the subcritical orbit) is reported "
-                   "as 'relative spread of the periods inf', with numpy RuntimeWarnings on stderr")
 def test_pyragas_orbit_start_from_a_diverging_simulation_says_so():
+    """The default start x* + 0.1 (1, 2) (radius 0.22) lies outside the subcritical orbit
+    (radius < sqrt(-mu) = 0.14) and the cubic term blows up.  (It was reported as 'relative
+    spread of the periods inf' with numpy RuntimeWarnings on stderr.)"""
     rc, out, err = _run(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5",
                          "--from-simulation", "0.15", "--max-steps", "4"])
     d = json.loads(out)

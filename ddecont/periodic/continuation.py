@@ -110,23 +110,28 @@ class OrbitRunner:
             return self.fold_test(Z, t)
         return test_functions(fl)[kind]
 
-    def locate(self, Z, t, h, kind, g0, g1):
+    def locate(self, Z, t, h, kind, g0, g1, end):
         """Secant method on the step for the test function ``kind`` (:mod:`.detection`,
-        or ``"fold"``: :meth:`fold_test`)."""
+        or ``"fold"``: :meth:`fold_test`): the iterate with the smallest ``|g|``.  Except
+        for a fold (where the parameter turns), an iterate must lie between the step's
+        parameter values ``Z[-1]`` and ``end``: near a branch point of orbits the
+        corrector can land on the other branch, which ends the search."""
         a, b, ga, gb = 0.0, h, g0, g1
+        lo, hi = (-np.inf, np.inf) if kind == "fold" else sorted((Z[-1], end))
         best = None
         for _ in range(10):
             hm = b - gb * (b - a) / (gb - ga) if gb != ga else 0.5 * (a + b)
             if not min(a, b) < hm < max(a, b):
                 hm = 0.5 * (a + b)
             c = self.correct(Z, t, hm)
-            if not c.converged:
+            if not c.converged or not lo <= c.Z[-1] <= hi:
                 break
             fl = self.floquet(c.Z)
             g = self.test(kind, c.Z, fl, t)
             if g is None:
                 break
-            best = (c, fl, g)
+            if best is None or abs(g) < abs(best[2]):
+                best = (c, fl, g)
             if abs(g) < 1e-9:
                 break
             if (g < 0) == (ga < 0):
@@ -136,9 +141,13 @@ class OrbitRunner:
         return best
 
 
-def _events(R, name, Z, t, h, fls, gfolds, index) -> list:
+def _events(R, name, Z, t, h, fls, gfolds, index, end) -> list:
     """Special points on the step ``Z -> Z + h t`` from the sign changes of the test
-    functions between its ends (Floquet results ``fls``, fold tests ``gfolds``)."""
+    functions between its ends (Floquet results ``fls``, fold tests ``gfolds``; ``end``: the
+    parameter at the corrected end).  A located point is kept where ``|g|`` is below
+    ``max(1e-6, 1e-3 |g1 - g0|)``: near a branch point the corrector's conditioning limits
+    how small ``g`` gets, while at a collision of multipliers off the circle ``g`` jumps
+    and stays of the order of the jump."""
     fl, fln = fls
     out = []
     kinds = [] if fl is None or fln is None else crossings(fl, fln)
@@ -147,11 +156,11 @@ def _events(R, name, Z, t, h, fls, gfolds, index) -> list:
     for kind in kinds:
         g0, g1 = gfolds if kind == "fold" else \
             (test_functions(fl)[kind], test_functions(fln)[kind])
-        got = R.locate(Z, t, h, kind, g0, g1)
+        got = R.locate(Z, t, h, kind, g0, g1, end)
         if got is None:
             continue
         cz, flz, g = got
-        if abs(g) > 1e-6:
+        if abs(g) > max(1e-6, 1e-3 * abs(g1 - g0)):
             continue  # a collision of multipliers off the circle, not a crossing
         orb = orbit_point(R.system, name, R.p, cz.Z, flz, cz.residual)
         mu = flz.multipliers[np.argmin(np.abs(np.abs(flz.multipliers) - 1))] \
@@ -203,7 +212,7 @@ def continue_orbits(start: OrbitStart, name: str, bounds, *, params=None, adapt_
             break
         fln = R.floquet(Zn)
         gfold_n = R.fold_test(Zn, t)
-        special += _events(R, name, Z, t, h, (fl, fln), (gfold, gfold_n), len(pts))
+        special += _events(R, name, Z, t, h, (fl, fln), (gfold, gfold_n), len(pts), v)
         pts.append(orbit_point(R.system, name, R.p, Zn, fln, c.residual))
         fl = fln
         U, T, _ = R.system.split(Zn[:-1])

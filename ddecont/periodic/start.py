@@ -87,6 +87,7 @@ def start_from_profile(vf, p, name, profile, period, *, L: int = 40, d: int = 4,
         if not c.converged:
             _fail("start from a profile", c)
         U, period, _ = system.split(c.Z[:-1])
+        _check_not_constant(U, f"start from a {(info or {}).get('from', 'profile')}")
         newmesh = mesh.adapted(U)
         U0, mesh = mesh.transfer(U, newmesh), newmesh
     system = CollocationSystem(vf, mesh, free, U0)
@@ -97,6 +98,15 @@ def start_from_profile(vf, p, name, profile, period, *, L: int = 40, d: int = 4,
     return OrbitStart(vf, mesh, free, p, c.Z, t, dict(info or {"from": "profile"}))
 
 
+def _check_not_constant(U, what):
+    """A constant profile solves the collocation system for every period: the corrector
+    has converged to an equilibrium, not to a periodic orbit."""
+    amp = float(np.max(np.ptp(U, axis=0)))
+    if not amp > 1e-8 * (1 + float(np.max(np.abs(U)))):
+        raise ContinuationError(f"{what}: the corrector converged to an equilibrium (amplitude "
+                                f"{amp:.2g}), not to a periodic orbit")
+
+
 def start_from_simulation(vf, p, name, *, history=None, t_end: float = 400.0,
                           dt: float | None = None, variable: int = 0, L: int = 40, d: int = 4,
                           direction: int = 1) -> OrbitStart:
@@ -105,16 +115,25 @@ def start_from_simulation(vf, p, name, *, history=None, t_end: float = 400.0,
     Raises
     ------
     ContinuationError
-        If the simulation does not settle on an oscillation (fewer than three
-        crossings or spacings varying by more than 1e-3 relative).
+        If the simulation diverges, does not settle on an oscillation (fewer than
+        three crossings or spacings varying by more than 1e-3 relative), or decays to
+        an equilibrium (the corrector then converges to the constant solution).
     """
     tau = vf.delays(p)
     dt = float(np.min(tau)) / max(1, int(np.ceil(np.min(tau) / 0.01))) if dt is None else dt
     if history is None:
         history = vf.equilibrium(p) + 0.1 * (1 + np.arange(vf.n))
-    traj = integrate(vf, p, history, t_end, dt)
+    with np.errstate(all="ignore"):       # a diverging run is reported below, not warned about
+        traj = integrate(vf, p, history, t_end, dt)
+    bad = ~np.all(np.isfinite(traj.x), axis=1)
+    if np.any(bad):
+        raise ContinuationError(f"start from a simulation: the simulation diverged (the state is "
+                                f"not finite from t = {traj.t[np.argmax(bad)]:.4g})")
     cr, T = period_from_crossings(traj, variable)
-    spread = np.ptp(np.diff(cr[-11:])) / T if len(cr) >= 3 else np.inf
+    if len(cr) < 3:
+        raise ContinuationError(f"start from a simulation: no settled oscillation by t = {t_end:g} "
+                                f"(fewer than three crossings of the mean in the second half)")
+    spread = np.ptp(np.diff(cr[-11:])) / T
     if not np.isfinite(T) or spread > 1e-3:
         raise ContinuationError(f"start from a simulation: no settled oscillation by t = {t_end:g} "
                                 f"(relative spread of the periods {spread:.2g})")
