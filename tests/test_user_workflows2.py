@@ -372,7 +372,7 @@ def test_pyragas_orbit_start_from_a_decaying_simulation_is_refused():
     of amplitude 1e-69 were reported stable with status completed.)"""
     assert -0.01 < pyr_roots(0.3, T0, mu=-0.1)[0].real < 0      # a slow decay
     rc, out, err = _run(["model", "orbits", PYRAGAS, "--set", "mu=-0.1", "--set", "gamma=-2",
-                         "--free", "b0", "--range", "b0", "0.1", "0.6", "--from-simulation", "0.3",
+                         "--free", "b0", "--range", "b0", "0.29", "0.31", "--from-simulation", "0.3",
                          "--max-steps", "4"])
     d = json.loads(out)
     assert d["status"] == "failed" and d["points"] == [], [p["amplitude"] for p in d["points"]]
@@ -383,8 +383,258 @@ def test_pyragas_orbit_start_from_a_diverging_simulation_says_so():
     """The default start x* + 0.1 (1, 2) (radius 0.22) lies outside the subcritical orbit
     (radius < sqrt(-mu) = 0.14) and the cubic term blows up.  (It was reported as 'relative
     spread of the periods inf' with numpy RuntimeWarnings on stderr.)"""
-    rc, out, err = _run(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5",
+    rc, out, err = _run(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.14", "0.16",
                          "--from-simulation", "0.15", "--max-steps", "4"])
     d = json.loads(out)
     assert d["status"] == "failed" and "diverge" in d["message"], d["message"]
     assert "RuntimeWarning" not in err, err
+
+
+def test_pyragas_simulate_decay_rate_against_lambert_w():
+    d = _cli(["simulate", "--model", PYRAGAS, "--set", "b0=0.05", "--t-end", "300"])
+    z = pyr_roots(0.05, T0)[0]
+    assert d["growth_rate"] == pytest.approx(z.real, abs=1e-7)
+    assert d["frequency"] == pytest.approx(abs(z.imag), abs=1e-7)
+    assert d["growth_rate_error"] < 1e-6
+
+
+def test_points_digits_refused_before_the_curves_are_computed():
+    """(It was refused only after every Hopf curve of the box had been continued, with a
+    dozen progress lines on stderr before the error.)"""
+    rc, out, err = _run(["points", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0", "0.05",
+                         "0.5", "--range", "tau", "0.5", "15", "--digits", "10"])
+    assert rc == 2 and out == "" and err.count("\n") == 1 and "--digits" in err, err
+
+
+BAD = [
+    (["model", "stability", PYRAGAS, "--set", "b0=nan"], "finite"),
+    (["model", "stability", PYRAGAS, "--set", "b0=inf"], "finite"),
+    (["model", "stability", PYRAGAS, "--set", "tau=0"], "positive"),
+    (["model", "stability", PYRAGAS, "--set", "lam=1"], "unknown parameter"),
+    (["model", "stability", PYRAGAS, "--n-roots", "501"], "n-roots"),
+    (["model", "equilibria", PYRAGAS, "--free", "b0", "--range", "b0", "0.5", "0.1"], "LO < HI"),
+    (["model", "equilibria", PYRAGAS, "--free", "b0", "--range", "b0", "0", "nan"], "finite"),
+    (["curve", "hopf", "--model", PYRAGAS, "--free", "b0", "nosuch", "--range", "b0", "0", "1"],
+     "nosuch"),
+    (["curve", "fold", "--model", PYRAGAS, "--free", "b0", "b0", "--range", "b0", "0", "1"], "differ"),
+    (["model", "normal-form", PYRAGAS, "--free", "b0", "--omega", "nan"], "--omega"),
+    (["model", "normal-form", PYRAGAS, "--free", "x", "--omega", "0.9"], "not a parameter"),
+    (["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5", "--from-simulation",
+      "2"], "outside"),
+    (["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5", "--from-hopf", "5"],
+     "Hopf point"),
+    (["simulate", "--model", PYRAGAS, "--t-end", "nan"], "finite"),
+    (["simulate", "--model", PYRAGAS, "--t-end", "10", "--initial", "z=1"], "not a variable"),
+    (["simulate", "--model", PYRAGAS, "--t-end", "10", "--dt", "100"], "min delay"),
+    (["stability", "--model", RING, "--set", "J=nan"], "finite"),
+    (["model", "equilibria", RING, "--free", "J", "--range", "J", "-1", "1", "--guess", "x1=nan"],
+     "finite"),
+    (["model", "equilibria", RING, "--free", "J", "--range", "J", "-1", "1", "--guess", "q=1"],
+     "not a variable"),
+]
+
+
+@pytest.mark.parametrize("i", range(len(BAD)), ids=[" ".join(a[:2] + a[3:5]) for a, _ in BAD])
+def test_bad_input_exits_2_with_one_line(i):
+    args, word = BAD[i]
+    for json_ in (True, False) if i < 6 else (True,):
+        rc, out, err = _run(args, json_=json_)
+        assert rc == 2 and out == "" and err.count("\n") == 1, (rc, out, err)
+        assert word in err and "Traceback" not in err, err
+
+
+# ============================================================================ ring of three neurons
+RA, RB, RJ = 0.5, -1.5, 0.4
+RHO = [np.exp(2j * np.pi * k / 3) for k in range(3)]
+
+
+def ring_eq(a=RA, b=RB, J=RJ):
+    """The symmetric equilibrium x* = (a + b) tanh x* + J (unique for a + b < 1)."""
+    return brentq(lambda x: (a + b) * np.tanh(x) + J - x, -10, 10, xtol=1e-15)
+
+
+def ring_factor(lam, k, tau_s, tau_c, s, a=RA, b=RB):
+    return lam + 1 - a * s * np.exp(-lam * tau_s) - b * s * RHO[k] * np.exp(-lam * tau_c)
+
+
+def ring_hand(tau_s, tau_c, a=RA, b=RB, J=RJ, x=None):
+    x = ring_eq(a, b, J) if x is None else x
+    X = sp.symbols("X0:3")
+    S = sp.symbols("S0:3")                           # x_i(t - tau_s)
+    C = sp.symbols("C0:3")                           # x_i(t - tau_c)
+    f = [-X[i] + a * sp.tanh(S[i]) + b * sp.tanh(C[i - 1]) + J for i in range(3)]
+    return HandModel(f, [list(X), list(S), list(C)], [tau_s, tau_c], [x] * 3)
+
+
+def ring_crossings(fixed_name, v, lo, hi, s, a=RA, b=RB):
+    """Hopf crossings (other delay, omega > 0) of the real system on the line ``fixed_name = v``:
+    per factor k, f_k(i w) = P(w) - c e^{-i w tau}, with |P| = |c| and e^{-i w tau} = P/c.  Factor 0
+    has real coefficients (w > 0 suffices); factor 2's roots are factor 1's conjugates."""
+    out = []
+    for k in (0, 1):
+        if fixed_name == "tau_s":
+            P = lambda w: 1j * w + 1 - a * s * np.exp(-1j * w * v)
+            c = b * s * RHO[k]
+        else:
+            P = lambda w: 1j * w + 1 - b * s * RHO[k] * np.exp(-1j * w * v)
+            c = a * s
+        g = lambda w: abs(P(w)) - abs(c)
+        ws = np.linspace(1e-6 if k == 0 else -6, 6, 60001)
+        gv = g(ws)
+        for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]:
+            w = brentq(g, ws[i], ws[i + 1], xtol=1e-15)
+            per = 2 * np.pi / abs(w)
+            base = (-np.angle(P(w) / c) / w) % per
+            out += [(base + j * per, abs(w)) for j in range(40) if lo <= base + j * per <= hi]
+    return sorted(out)
+
+
+def _on_a_factor(lam, tau_s, tau_c, s):
+    return min(abs(ring_factor(z, k, tau_s, tau_c, s)) for k in range(3) for z in (lam, np.conj(lam)))
+
+
+def test_ring_equilibrium_stability_and_circulant_factors():
+    d = _cli(["model", "stability", RING, "--n-roots", "6"])
+    x = ring_eq()
+    assert all(v == pytest.approx(x, rel=1e-12) for v in d["equilibrium"].values())
+    hm = ring_hand(0.5, 1.5)
+    assert np.max(np.abs(hm.residual)) < 1e-14
+    assert d["unstable"] == hm.count_unstable() == 2
+    ref = hm.collocation_roots()
+    assert_same_roots([complex(*z) for z in d["rightmost"]], ref[:6], 1e-9)
+    s = 1 / np.cosh(x) ** 2
+    for z in d["rightmost"]:
+        assert _on_a_factor(complex(*z), 0.5, 1.5, s) < 1e-9
+
+
+def test_ring_derive_jacobians_are_the_hand_ones():
+    """``model derive --json``: the printed Jacobians at the equilibrium are the hand model's
+    (the text parsed by sympy here, on ddecont's own output), and sympy was not asked for a closed
+    form of a transcendental three-variable system."""
+    d = _cli(["model", "derive", RING])
+    assert d["delays"] == ["tau_s", "tau_c"] and d["closed_form_status"] == "skipped"
+    x = ring_eq()
+    names = {n: sp.Symbol(n) for n in ["a", "b", "x1_eq", "x2_eq", "x3_eq"]}
+    vals = {names["a"]: RA, names["b"]: RB, **{names[f"x{i}_eq"]: x for i in (1, 2, 3)}}
+    hm = ring_hand(0.5, 1.5)
+    for key, A in zip(["0", "tau_s", "tau_c"], hm.A):
+        got = np.array([[float(sp.parse_expr(e, local_dict=names).subs(vals)) for e in row]
+                        for row in d["jacobians"][key]])
+        assert np.allclose(got, A, rtol=1e-13, atol=1e-15), key
+    rc, out, err = _run(["model", "derive", RING], json_=False)
+    assert rc == 0 and "det Delta(lam)" in out and "tau_c" in out
+
+
+@functools.lru_cache(maxsize=1)
+def _ring_hopf_box():
+    return _cli(["curve", "hopf", "--model", RING, "--free", "tau_s", "tau_c", "--range", "tau_s",
+                 "0.05", "3", "--range", "tau_c", "0.05", "3", "--quiet"])
+
+
+def test_ring_hopf_curves_in_the_delay_plane():
+    """Every point lies on a circulant factor; every closed-form crossing of sixteen lines
+    tau_s = const and tau_c = const is on a curve, and no other; l1 by the generic formula."""
+    d = _ring_hopf_box()
+    assert d["status"] == "completed"
+    s = 1 / np.cosh(ring_eq()) ** 2
+    for curve in d["curves"]:
+        for pt in curve["points"]:
+            assert _on_a_factor(1j * pt["omega"], pt["tau_s"], pt["tau_c"], s) < 1e-9
+        for pt in curve["points"][::30]:
+            hm = ring_hand(pt["tau_s"], pt["tau_c"])
+            assert pt["l1"] == pytest.approx(hm.l1(pt["omega"]), rel=1e-6)
+    hits = 0
+    for key, other in (("tau_s", "tau_c"), ("tau_c", "tau_s")):
+        for v in np.linspace(0.1, 2.9, 8):
+            ref = ring_crossings(key, v, 0.05, 3, s)
+            got = sorted(x for c in d["curves"] for x in polyline_crossings(c["points"], key, v, other))
+            assert len(got) == len(ref), (key, v, got, ref)
+            assert np.allclose(got, ref, atol=5e-3)
+            hits += len(ref)
+    assert hits >= 12
+
+
+def ring_hopf_in_J(tau_s, tau_c, lo, hi, a=RA, b=RB):
+    """Hopf points (J, x*, omega) at fixed delays: f_k(i w) = 0 makes
+    s = (i w + 1)/(a e^{-i w tau_s} + b rho_k e^{-i w tau_c}) real in (0, 1]; then
+    x* = +-arccosh(s^{-1/2}) and J = x* - (a + b) tanh x*."""
+    out = []
+    for k in (0, 1):
+        S = lambda w: (1j * w + 1) / (a * np.exp(-1j * w * tau_s) + b * RHO[k] * np.exp(-1j * w * tau_c))
+        ws = np.linspace(1e-6 if k == 0 else -6, 6, 60001)
+        gv = S(ws).imag
+        for i in np.where(np.sign(gv[:-1]) != np.sign(gv[1:]))[0]:
+            w = brentq(lambda w: S(w).imag, ws[i], ws[i + 1], xtol=1e-15)
+            s = S(w).real
+            if abs(S(w).imag) > 1e-9 or not 0 < s <= 1:
+                continue
+            for x in {np.arccosh(s ** -0.5), -np.arccosh(s ** -0.5)}:
+                J = x - (a + b) * np.tanh(x)
+                if lo <= J <= hi:
+                    out.append((J, x, abs(w)))
+    return sorted(out)
+
+
+def test_ring_equilibria_in_the_bias_hopf_points_closed_form():
+    d = _cli(["model", "equilibria", RING, "--free", "J", "--range", "J", "-3", "3", "--quiet"])
+    assert d["status"] == "completed"
+    for pt in d["points"]:
+        x = ring_eq(J=pt["J"])
+        assert [pt["x1"], pt["x2"], pt["x3"]] == pytest.approx([x, x, x], abs=1e-10)
+    for pt in d["points"][::15]:
+        assert pt["unstable"] == ring_hand(0.5, 1.5, J=pt["J"]).count_unstable()
+    hopf = sorted((s["J"], s["x1"], s["omega"]) for s in d["special_points"] if s["type"] == "hopf")
+    ref = ring_hopf_in_J(0.5, 1.5, -3, 3)
+    assert len(hopf) == len(ref) >= 2
+    assert np.allclose(hopf, ref, rtol=0, atol=1e-9)
+    assert not [s for s in d["special_points"] if s["type"] == "fold"]   # a + b < 1: no folds
+
+
+def test_ring_normal_form_and_phase_locked_orbits_against_rk4():
+    """tau_s = 2: the first Hopf point in tau_c (closed-form crossing) is a Z3 wave (factor k = 1):
+    the orbits' period and amplitude against RK4, and neighbours a third of a period apart."""
+    s = 1 / np.cosh(ring_eq()) ** 2
+    (tc, w), *_ = ring_crossings("tau_s", 2.0, 0.05, 1.5, s)
+    assert min(abs(ring_factor(1j * sg * w, 1, 2.0, tc, s)) for sg in (1, -1)) < 1e-9
+    nf = _cli(["model", "normal-form", RING, "--free", "tau_c", "--omega", "0.7", "--set", "tau_s=2",
+               "--set", "tau_c=0.25"])
+    assert nf["hopf"]["tau_c"] == pytest.approx(tc, rel=1e-10)
+    assert nf["omega"] == pytest.approx(w, rel=1e-10)
+    assert nf["l1"] == pytest.approx(ring_hand(2.0, tc).l1(w), rel=1e-8)
+    assert nf["criticality"] == ("supercritical" if nf["l1"] < 0 else "subcritical")
+    orb = _cli(["model", "orbits", RING, "--free", "tau_c", "--range", "tau_c", "0.05", "1.5",
+                "--set", "tau_s=2", "--max-steps", "10"])
+    assert orb["hopf_points"][0]["value"] == pytest.approx(tc, rel=1e-9)
+    assert orb["points"][0]["period"] == pytest.approx(2 * np.pi / w, rel=1e-3)
+    last = orb["points"][-1]
+    assert last["stable"]
+    x = ring_eq()
+
+    def rhs(z, lag):                                  # lag[0] = z(t - tau_s), lag[1] = z(t - tau_c)
+        return -z + RA * np.tanh(lag[0]) + RB * np.tanh(np.roll(lag[1], 1)) + RJ
+
+    t, Z = rk4_interp(rhs, np.array([x + 0.3, x, x - 0.2]), [2.0, last["tau_c"]], 0.05, 450)
+    m = t > 300
+    for i in range(3):
+        T, A = period_and_range(t[m], Z[m, i])
+        assert last["period"] == pytest.approx(T, rel=1e-4)
+        assert last["amplitude"][f"x{i + 1}"] == pytest.approx(A, rel=1e-3)
+    T = last["period"]
+    up = []                                           # an upward crossing of each x_i's mean
+    for i in range(3):
+        y, c = Z[m, i], Z[m].mean()                  # one level for all three (their means
+        #                                              over a window of non-whole periods differ)
+        j = np.where((y[:-1] < c) & (y[1:] >= c))[0][-3]
+        up.append(t[m][j] + (c - y[j]) / (y[j + 1] - y[j]) * (t[m][j + 1] - t[m][j]))
+    lags = sorted(((u - up[0]) / T) % 1 for u in up[1:])
+    assert np.allclose(lags, [1 / 3, 2 / 3], atol=1e-4)
+
+
+def test_ring_simulate_growth_rate_against_collocation():
+    """The perturbation grows (Re lam = 0.267) out of the linear window within about half a
+    period (Im lam = 0.374): the fit is short, and its error estimates must cover the truth."""
+    d = _cli(["simulate", "--model", RING, "--t-end", "60"])
+    z = ring_hand(0.5, 1.5).collocation_roots()[0]
+    assert abs(d["growth_rate"] - z.real) <= max(d["growth_rate_error"], 1e-6)
+    assert abs(d["frequency"] - abs(z.imag)) <= max(d["frequency_error"], 1e-6)
+    assert d["growth_rate_error"] < 1e-3 and d["frequency_error"] < 1e-2

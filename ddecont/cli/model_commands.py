@@ -9,6 +9,7 @@ The handlers are also what ``ddecont stability --model FILE`` and
 
 from __future__ import annotations
 
+import math
 import sys
 
 from ._common import emit_json
@@ -95,7 +96,12 @@ def parse_assignment(part: str, flag: str, usage: str, item: str) -> tuple[str, 
 
 
 def model_params(args) -> dict:
-    return dict(parse_assignment(item, "--set", "P=V", item) for item in args.set or [])
+    """``--set`` values; a non-finite one is refused here, before the model is derived."""
+    out = dict(parse_assignment(item, "--set", "P=V", item) for item in args.set or [])
+    for k, v in out.items():
+        if not math.isfinite(v):
+            raise ValueError(f"parameter {k!r} must be finite, got {v!r}")
+    return out
 
 
 def _write_out(args, obj) -> None:
@@ -248,6 +254,8 @@ def run_curve_model(args) -> int:
 def run_points_model(args) -> int:
     """Codimension-two points on the locus, refined in mpmath to ``--digits``."""
     digits = number_flag("--digits", args.digits, int)
+    if not 15 <= digits <= 1000:                  # refused before the curves are computed
+        raise ValueError(f"--digits must be an integer in [15, 1000], got {digits}")
     model, curve = _curve(args)
     from ..models.points import refine_points
     exact = dict(item.split("=", 1) for item in args.set or [])  # --set as typed: full precision

@@ -52,6 +52,8 @@ def model_orbits(model, free: str, lo: float, hi: float, *, from_hopf: int = 1,
         raise ModelError(f"--set {free}: {free!r} is the free parameter")
     if not lo < hi:
         raise ModelError(f"range: need LO < HI, got {lo:g} {hi:g}")
+    if from_simulation is not None and not lo <= from_simulation <= hi:   # before any work
+        raise ModelError(f"--from-simulation {from_simulation:g} is outside [{lo:g}, {hi:g}]")
     hopfs, (grid, counts) = hopf_points(model, vf, free, lo, hi, fixed, n_grid)
     eq = {"values": [float(g) for g in grid], "unstable": counts}
     if from_simulation is not None:
