@@ -39,7 +39,7 @@ from scipy.special import lambertw
 
 from ddecont.cli import main
 from test_user_workflows import (HandModel, assert_same_roots, period_and_range,
-                                 polyline_crossings, rk4_interp, winding_count)
+                                 polyline_crossings, rk4_interp)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 MODELS = os.path.join(ROOT, "examples", "models")
