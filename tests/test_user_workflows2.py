@@ -209,13 +209,19 @@ def test_pyragas_hopf_points_in_b0_closed_form():
             assert s[side] == sum(z.real > 0 for z in pyr_roots(b + db, T0))
 
 
-def test_pyragas_normal_form_to_30_digits():
-    """The first Hopf point in b0 at tau = T, solved here in mpmath (Re, Im of f(i w) = 0)."""
+@pytest.mark.parametrize("mu_text", [None, "-0.02000000000000000001"])
+def test_pyragas_normal_form_to_30_digits(mu_text):
+    """The first Hopf point in b0 at tau = T, solved here in mpmath (Re, Im of f(i w) = 0).
+    The numbers are the decimals they spell (the file's -0.02 is -1/50, a --set value as typed,
+    here one that no double holds), as in ``points --model``.  (``model normal-form`` took
+    them as doubles, so its 30 digits and those of ``points --model`` on the same model
+    differed from the 17th on.)"""
+    extra = [] if mu_text is None else ["--set", f"mu={mu_text}"]
     nf = _cli(["model", "normal-form", PYRAGAS, "--free", "b0", "--omega", "0.93", "--set", "b0=0.07",
-               "--digits", "30"])
+               "--digits", "30"] + extra)
     mpmath.mp.dps = 40
-    # the file's numbers are the doubles they are (mu = -0.02 is -0.02000000000000000042...)
-    mu, beta, tau = (mpmath.mpf(v) for v in (MU, 0.7853981633974483, 7.853981633974483))
+    mu, beta, tau = (mpmath.mpf(v) for v in (mu_text or "-0.02", "0.7853981633974483",
+                                             "7.853981633974483"))
     F = lambda b, w: [mu + b * (mpmath.cos(beta - w * tau) - mpmath.cos(beta)),
                       1 + b * (mpmath.sin(beta - w * tau) - mpmath.sin(beta)) - w]
     b, w = mpmath.findroot(F, (mpmath.mpf("0.0752"), mpmath.mpf("0.9296")))
@@ -638,3 +644,46 @@ def test_ring_simulate_growth_rate_against_collocation():
     assert abs(d["growth_rate"] - z.real) <= max(d["growth_rate_error"], 1e-6)
     assert abs(d["frequency"] - abs(z.imag)) <= max(d["frequency_error"], 1e-6)
     assert d["growth_rate_error"] < 1e-3 and d["frequency_error"] < 1e-2
+
+
+def test_pyragas_codimension_two_points_to_30_digits():
+    """``points --model``: turning points (b0 = -mu/(1 - cos beta), w = 1 - b0 sin beta),
+    generalized-Hopf (f(i w) = 0 and Re((1 + i gamma)/f'(i w)) = 0) and double-Hopf points
+    (f(i w1) = f(i w2) = 0), each solved here in mpmath at 40 digits."""
+    d = _cli(["points", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0", "0.01", "0.5",
+              "--range", "tau", "0.5", "15", "--digits", "30", "--quiet"])
+    mpmath.mp.dps = 40
+    mu, beta, gam = mpmath.mpf("-0.02"), mpmath.mpf("0.7853981633974483"), mpmath.mpf(GAM)
+    eb = mpmath.cos(beta) + 1j * mpmath.sin(beta)
+
+    def f(b, tau, w):
+        return 1j * w - mu - 1j + b * eb * (1 - mpmath.exp(-1j * w * tau))
+
+    def fp(b, tau, w):
+        return 1 + b * eb * tau * mpmath.exp(-1j * w * tau)
+
+    kinds = sorted(p["type"] for p in d["points"])
+    assert kinds == ["double-hopf"] + ["generalized-hopf"] * 2 + ["turning-point"] * 3
+    for p in d["points"]:
+        assert p["converged"]
+        got = {k: mpmath.mpf(v) for k, v in p.items() if k in ("b0", "tau", "omega", "omega1", "omega2")}
+        if p["type"] == "turning-point":
+            b = -mu / (1 - mpmath.cos(beta))
+            w = 1 - b * mpmath.sin(beta)
+            E = (1j * w - mu - 1j + b * eb) / (b * eb)          # e^{-i w tau}, |E| = 1
+            j = mpmath.nint((got["tau"] * w + mpmath.arg(E)) / (2 * mpmath.pi))
+            ref = {"b0": b, "omega": w, "tau": (2 * mpmath.pi * j - mpmath.arg(E)) / w}
+        elif p["type"] == "generalized-hopf":
+            def F(b, tau, w):
+                z = f(b, tau, w)
+                return [mpmath.re(z), mpmath.im(z), mpmath.re((1 + 1j * gam) / fp(b, tau, w))]
+            sol = mpmath.findroot(F, (got["b0"], got["tau"], got["omega"]))
+            ref = dict(zip(("b0", "tau", "omega"), sol))
+        else:
+            def F(b, tau, w1, w2):
+                z1, z2 = f(b, tau, w1), f(b, tau, w2)
+                return [mpmath.re(z1), mpmath.im(z1), mpmath.re(z2), mpmath.im(z2)]
+            sol = mpmath.findroot(F, (got["b0"], got["tau"], got["omega1"], got["omega2"]))
+            ref = dict(zip(("b0", "tau", "omega1", "omega2"), sol))
+        for k, v in ref.items():
+            assert abs(got[k] - v) < 1e-27 * max(1, abs(v)), (p["type"], k, got[k], v)

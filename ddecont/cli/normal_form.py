@@ -52,9 +52,13 @@ def run_normal_form_model(args) -> int:
         raise ValueError(f"--free: {args.free!r} is not a parameter of the model "
                          f"{list(model.parameters)}")
     digits = args.digits
+    model_params(args)                            # validated: names of numbers, finite values
+    # the numbers enter the mpmath work as the decimals they spell, as in ``points --model``
+    # (mp_refine.decimal_values): the file's as repr(float), --set's as typed
+    start = {k: repr(float(v)) for k, v in model.defaults.items()}
+    start.update((k.strip(), v.strip()) for k, v in (i.split("=", 1) for i in args.set or []))
     try:
-        params, omega = refine_hopf(model, model_params(args), args.omega, args.free,
-                                    dps=digits)
+        params, omega = refine_hopf(model, start, args.omega, args.free, dps=digits)
     except NormalFormError as exc:
         raise NormalFormError(f"{exc} (--omega W, --set {args.free}=V)") from None
     nf = first_lyapunov(model, params, omega, dps=digits, parameter=args.free)
