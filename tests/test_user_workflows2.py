@@ -687,3 +687,26 @@ def test_pyragas_codimension_two_points_to_30_digits():
             ref = dict(zip(("b0", "tau", "omega1", "omega2"), sol))
         for k, v in ref.items():
             assert abs(got[k] - v) < 1e-27 * max(1, abs(v)), (p["type"], k, got[k], v)
+
+
+def test_pyragas_text_output_says_the_same():
+    """Without --json: the 30-digit Hopf point and l1 printed by ``model normal-form`` are the
+    mpmath solution's; ``curve fold`` prints that there is no fold curve."""
+    import re
+    rc, out, err = _run(["model", "normal-form", PYRAGAS, "--free", "b0", "--omega", "0.93",
+                         "--set", "b0=0.07"], json_=False)
+    assert rc == 0, err
+    m = re.search(r"Hopf point b0 = (\S+), omega = (\S+)\nl1 = (\S+) \((\w+)\)", out)
+    assert m, out
+    mpmath.mp.dps = 40
+    mu, beta, tau = (mpmath.mpf(v) for v in ("-0.02", "0.7853981633974483", "7.853981633974483"))
+    F = lambda b, w: [mu + b * (mpmath.cos(beta - w * tau) - mpmath.cos(beta)),
+                      1 + b * (mpmath.sin(beta - w * tau) - mpmath.sin(beta)) - w]
+    b, w = mpmath.findroot(F, (mpmath.mpf(m.group(1)), mpmath.mpf(m.group(2))))
+    fp = 1 + b * mpmath.expjpi(beta / mpmath.pi) * tau * mpmath.exp(-1j * w * tau)
+    l1 = mpmath.re(2 * (1 + 1j * mpmath.mpf(-10)) / fp) / w
+    assert abs(mpmath.mpf(m.group(1)) - b) < 1e-27 and abs(mpmath.mpf(m.group(2)) - w) < 1e-27
+    assert abs(mpmath.mpf(m.group(3)) - l1) < 1e-25 and m.group(4) == "subcritical"
+    rc, out, err = _run(["curve", "fold", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0",
+                         "0.01", "0.5", "--range", "tau", "0.5", "15", "--quiet"], json_=False)
+    assert rc == 0 and "0 points" in out and "special points: none" in out, out
