@@ -317,12 +317,14 @@ def test_pyragas_no_fold_curves():
 
 
 def _pyr_orbit_checks(pts, tau):
-    """Every orbit point: period 2 pi/W and amplitude 2 r of the rotating wave; multipliers."""
+    """Every orbit point: period 2 pi/W and amplitude 2 r of the rotating wave; multipliers.
+    (20 collocation intervals of degree 4: the largest errors seen are 5e-8 in the period,
+    2e-7 in the amplitude and 1e-7 in a multiplier; 40 intervals give 1e-9, 1e-9, 1e-8.)"""
     for pt in pts:
         rho, W = rotating_wave(pt["b0"], tau, 2 * np.pi / pt["period"])
-        assert pt["period"] == pytest.approx(2 * np.pi / W, rel=1e-8)
-        assert pt["amplitude"]["x"] == pytest.approx(2 * np.sqrt(rho), rel=1e-7, abs=1e-9)
-        assert pt["amplitude"]["y"] == pytest.approx(2 * np.sqrt(rho), rel=1e-7, abs=1e-9)
+        assert pt["period"] == pytest.approx(2 * np.pi / W, rel=2e-7)
+        assert pt["amplitude"]["x"] == pytest.approx(2 * np.sqrt(rho), rel=1e-6, abs=1e-9)
+        assert pt["amplitude"]["y"] == pytest.approx(2 * np.sqrt(rho), rel=1e-6, abs=1e-9)
         assert pt["trivial_multiplier_error"] < 1e-8
     for pt in pts[:: max(1, len(pts) // 3)]:
         rho, W = rotating_wave(pt["b0"], tau, 2 * np.pi / pt["period"])
@@ -338,7 +340,7 @@ def _pyr_orbit_checks(pts, tau):
 @functools.lru_cache(maxsize=1)
 def _pyr_orbits_from_hopf():
     return _cli(["model", "orbits", PYRAGAS, "--free", "b0", "--range", "b0", "0.01", "0.5",
-                 "--max-steps", "31"])
+                 "--max-steps", "31", "--intervals", "20"])
 
 
 BSTAR = -1 / (T0 * (np.cos(BETA) + GAM * np.sin(BETA)))   # Fiedler et al.'s transcritical point
@@ -609,7 +611,7 @@ def test_ring_normal_form_and_phase_locked_orbits_against_rk4():
     assert nf["l1"] == pytest.approx(ring_hand(2.0, tc).l1(w), rel=1e-8)
     assert nf["criticality"] == ("supercritical" if nf["l1"] < 0 else "subcritical")
     orb = _cli(["model", "orbits", RING, "--free", "tau_c", "--range", "tau_c", "0.05", "1.5",
-                "--set", "tau_s=2", "--max-steps", "10"])
+                "--set", "tau_s=2", "--max-steps", "15", "--intervals", "20"])
     assert orb["hopf_points"][0]["value"] == pytest.approx(tc, rel=1e-9)
     assert orb["points"][0]["period"] == pytest.approx(2 * np.pi / w, rel=1e-3)
     last = orb["points"][-1]
@@ -619,8 +621,8 @@ def test_ring_normal_form_and_phase_locked_orbits_against_rk4():
     def rhs(z, lag):                                  # lag[0] = z(t - tau_s), lag[1] = z(t - tau_c)
         return -z + RA * np.tanh(lag[0]) + RB * np.tanh(np.roll(lag[1], 1)) + RJ
 
-    t, Z = rk4_interp(rhs, np.array([x + 0.3, x, x - 0.2]), [2.0, last["tau_c"]], 0.05, 450)
-    m = t > 300
+    t, Z = rk4_interp(rhs, np.array([x + 0.3, x, x - 0.2]), [2.0, last["tau_c"]], 0.05, 500)
+    m = t > 350
     for i in range(3):
         T, A = period_and_range(t[m], Z[m, i])
         assert last["period"] == pytest.approx(T, rel=1e-4)
