@@ -1,12 +1,14 @@
 """A user's own models, second round: the whole CLI workflow, every number checked independently.
 
-Two model files in ``examples/models/`` that the other examples do not cover:
+Three model files in ``examples/models/`` that the other examples do not cover:
 
 * ``pyragas_stuart_landau.toml``: Pyragas control of a Stuart-Landau oscillator near a subcritical
   Hopf bifurcation (Fiedler, Flunkert, Georgi, Hoevel & Schoell, PRL 98 (2007) 114101),
   ``z' = (mu + i) z + (1 + i gamma)|z|^2 z + b0 e^{i beta} (z(t - tau) - z)`` in real form;
 * ``neuron_ring3.toml``: a ring of three neurons with self- and coupling delays and a bias:
-  three variables, two delays, an equilibrium with no closed form, a Z3-symmetric spectrum.
+  three variables, two delays, an equilibrium with no closed form, a Z3-symmetric spectrum;
+* ``delay_coupled_phase_oscillators.toml``: two phase oscillators with delayed sine coupling,
+  a family of equilibria (the neutral root lam = 0 found and divided out), roots by Lambert W.
 
 The independent values are computed here, never from ddecont.  Pyragas: the roots about
 ``z = 0`` by Lambert W (``f(lam) = lam - mu - i + B (1 - e^{-lam tau})``, ``B = b0 e^{i beta}``,
@@ -712,3 +714,70 @@ def test_pyragas_text_output_says_the_same():
     rc, out, err = _run(["curve", "fold", "--model", PYRAGAS, "--free", "b0", "tau", "--range", "b0",
                          "0.01", "0.5", "--range", "tau", "0.5", "15", "--quiet"], json_=False)
     assert rc == 0 and "0 points" in out and "special points: none" in out, out
+
+
+# ============================================================================ phase oscillators
+PHASE = os.path.join(MODELS, "delay_coupled_phase_oscillators.toml")
+
+
+def phase_roots(K, tau, kmax=10):
+    """Roots of (lam + K - K e^{-lam tau})(lam + K + K e^{-lam tau}) by Lambert W, the neutral
+    lam = 0 of the in-phase factor (the family of equilibria) removed once."""
+    z = [-K + complex(lambertw(sg * K * tau * np.exp(K * tau), k)) / tau
+         for sg in (1, -1) for k in range(-kmax, kmax + 1)]
+    i = int(np.argmin(np.abs(z)))
+    assert abs(z[i]) < 1e-12
+    z.pop(i)
+    return sorted(z, key=lambda w: (-w.real, -w.imag))
+
+
+@pytest.mark.parametrize("K,tau", [(1.0, 1.0), (-1.0, 2.0), (-1.0, 0.5), (2.5, 0.3)])
+def test_phase_oscillators_neutral_root_divided_out(K, tau):
+    """The family th1 = th2 = c: lam = 0 is proved a root for every parameter value and divided
+    out; the certified count and the rightmost roots are those of the rest (Lambert W)."""
+    d = _cli(["model", "stability", PHASE, "--set", f"K={K}", "--set", f"tau={tau}", "--n-roots", "5"])
+    ref = phase_roots(K, tau)
+    assert d["neutral_roots"] == [[[0.0, 0.0], 1]]              # [[re, im], multiplicity]
+    assert d["unstable"] == sum(z.real > 0 for z in ref)
+    assert_same_roots([complex(*z) for z in d["rightmost"]], ref[:5], 1e-9)
+
+
+def test_phase_oscillators_have_no_hopf_curves():
+    """|i w + K| = |K| only at w = 0: no root of either factor reaches the imaginary axis off 0."""
+    d = _cli(["curve", "hopf", "--model", PHASE, "--free", "K", "tau", "--range", "K", "-2", "2",
+              "--range", "tau", "0.1", "3", "--quiet"])
+    assert d["status"] == "completed" and d["curves"] == []
+
+
+def test_phase_oscillators_count_changes_across_K_tau_minus_1():
+    """The in-phase factor's real root passes through the neutral lam = 0 at K tau = -1 (its
+    derivative 1 + K tau vanishes there): one unstable root (the anti-phase mode) above the line
+    tau = -1/K, two below; model stability agrees."""
+    for tau, n in ((1.0, 1), (3.0, 2)):
+        assert sum(z.real > 0 for z in phase_roots(-0.5, tau)) == n
+        assert _cli(["model", "stability", PHASE, "--set", "K=-0.5", "--set", f"tau={tau}"])["unstable"] == n
+
+
+@pytest.mark.xfail(strict=True, reason="curve fold --model: where lam = 0 is a neutral root (a family "
+                   "of equilibria), det Delta(0) vanishes identically and the fold locus (a real root "
+                   "through the neutral one: K tau = -1, where the in-phase factor's lam = 0 is double) "
+                   "is not looked for on the deflated function: 'no fold curve found in the box' "
+                   "although the unstable count goes 1 -> 2 across tau = -1/K")
+def test_phase_oscillators_fold_through_the_neutral_root():
+    d = _cli(["curve", "fold", "--model", PHASE, "--free", "K", "tau", "--range", "K", "-2", "-0.4",
+              "--range", "tau", "0.1", "3", "--quiet"])
+    assert len(d["curves"]) == 1
+    for pt in d["curves"][0]["points"]:
+        assert pt["tau"] == pytest.approx(-1 / pt["K"], rel=1e-8)
+
+
+@pytest.mark.xfail(strict=True, reason="model equilibria (eqsolve's file): on a family of equilibria "
+                   "given in closed form (th1 = th2 = 0 for every K) no branch starts: 'singular "
+                   "Jacobian: rank deficient' from every guess, although stability divides the "
+                   "neutral root out at each point")
+def test_phase_oscillators_equilibria_along_the_family():
+    d = _cli(["model", "equilibria", PHASE, "--free", "K", "--range", "K", "-2", "-0.2", "--quiet"])
+    assert d["status"] == "completed"
+    for pt in d["points"]:
+        assert pt["th1"] == 0 and pt["th2"] == 0
+        assert pt["unstable"] == sum(z.real > 0 for z in phase_roots(pt["K"], 1.0))
