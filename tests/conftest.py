@@ -17,6 +17,10 @@ _RUN_CACHE = tempfile.mkdtemp(prefix="ddecont-test-cache-")
 atexit.register(shutil.rmtree, _RUN_CACHE, ignore_errors=True)
 os.environ["DDECONT_CACHE_DIR"] = _RUN_CACHE
 os.environ.setdefault("MPLBACKEND", "Agg")
+# One BLAS thread, as the command asks for itself (``cli.single_blas_thread``): the CLI runs
+# in-process here, after numpy has loaded, and OpenBLAS threads would compete for the cores.
+for _var in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 
 @pytest.fixture

@@ -30,7 +30,7 @@ def register(sub) -> None:
     p.add_argument("--tau-max", default=None,
                    help=f"largest delay (default {DEFAULT_RANGE['tau_max']:g})")
     p.add_argument("--branch", default=None, help="rotating-state branch n (default 0)")
-    p.add_argument("--digits", default="30", help="significant digits D (15..500, default 30)")
+    p.add_argument("--digits", default="30", help="significant digits D (15..500; with --model 15..1000; default 30)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.add_argument("--kind", choices=["hopf", "fold"], default=None,
