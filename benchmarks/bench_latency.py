@@ -24,7 +24,9 @@ analyses of issue 13's "answers in a fraction of a second" on model files, warm:
 (``points``) on the two-delay box [-4, 4]^2, a Hopf normal form, and periodic orbits (20
 steps); they have no "wanted" figure (shown as ``-``).  ``model-usage-error`` is ``curve hopf
 --model FILE`` without ``--free``: it must fail (exit 2) before loading anything.
-``model-ivlev`` is one point of a numerically solved equilibrium (three delays), warm;
+``model-ivlev`` and ``model-neuron`` are one point of a numerically solved equilibrium (Ivlev:
+three delays; the inertial neuron: two), warm; ``model-equilibria-neuron`` the inertial
+neuron's equilibria in J over [-0.5, 0.5] (numeric equilibria from a spread of guesses);
 ``model-cold-ivlev`` and ``model-cold-nicholson`` the first run of a user (no cache: the
 whole derivation); ``model-hopf-delay-free`` Hopf curves with the one delay free (the
 one-delay split, Hutchinson in (tau, r)); ``model-points-numeric`` special points of a
@@ -73,6 +75,9 @@ COMMANDS = {
                      "tau", "1.4", "2.2", "--max-steps", "20", "--json"],
     "model-usage-error": ["curve", "hopf", "--model", "{models}/two_delays.toml", "--json"],
     "model-ivlev": ["model", "stability", "{models}/ivlev_predator_prey.toml", "--json"],
+    "model-neuron": ["model", "stability", "{models}/inertial_neuron.toml", "--json"],
+    "model-equilibria-neuron": ["model", "equilibria", "{models}/inertial_neuron.toml", "--free",
+                                "J", "--range", "J", "-0.5", "0.5", "--json"],
     "model-cold-ivlev": ["model", "stability", "{models}/ivlev_predator_prey.toml", "--json"],
     "model-cold-nicholson": ["model", "stability", "{models}/nicholson.toml", "--json"],
     "model-hopf-delay-free": ["curve", "hopf", "--model", "{models}/hutchinson.toml", "--free",
