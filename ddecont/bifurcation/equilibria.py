@@ -6,8 +6,9 @@ state unknowns ``x`` (``n`` equations), and stability from a
 :class:`~ddecont.characteristic.CharacteristicFunction` ``f(lam; x, p)`` whose
 parameters include the state names (the linearisation about a generic state).
 
-* :func:`find_equilibria` -- every solution of ``F(x; p) = 0`` reached by
-  Newton (``scipy.optimize.root``) from a spread of guesses, deduplicated;
+* :func:`find_equilibria` -- every solution of ``F(x; p) = 0`` reached from a
+  spread of guesses (:func:`~ddecont.roots.zero_solve.solve_zero`: certified Newton,
+  else ``scipy.optimize.root``), deduplicated;
 * :func:`continue_equilibria` -- pseudo-arclength continuation of each
   branch in the free parameter ``P`` over ``[lo, hi]`` from every start
   (through folds), the certified unstable count at every point
@@ -37,6 +38,7 @@ from ..continuation.branch import Branch, SpecialKind, SpecialPoint, Status
 from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
+from ..roots.zero_solve import solve_zero
 from .blocks import EquationBlock, hopf_block
 from .equilibrium_result import EquilibriumBranch, EquilibriumResult
 from .frequency_guess import hopf_frequency_guesses
@@ -95,30 +97,29 @@ class _Problem:
 
 
 def find_equilibria(block: EquationBlock, state: Sequence[str], at: Mapping[str, float],
-                    guesses: Sequence[Sequence[float]], *, tol: float = 1e-10) -> list:
+                    guesses: Sequence[Sequence[float]], *, tol: float = 1e-10,
+                    on_solution: Callable | None = None) -> list:
     """Solutions of ``F(x; p) = 0`` at the parameters ``at`` from each guess, deduplicated.
 
-    Newton (``scipy.optimize.root``, method ``hybr`` with the block's Jacobian);
-    a solution is kept when ``max|F| <= tol * (1 + max|x|)`` and every
-    coordinate is finite.  Returns a list of arrays (order of first discovery).
+    Each guess goes to :func:`~ddecont.roots.zero_solve.solve_zero` (certified Newton
+    with the block's Jacobian, else ``scipy.optimize.root`` ``hybr`` and a polish); a
+    solution is kept when it converged, ``max|F| <= tol * (1 + max|x|)``, every coordinate
+    finite.  ``on_solution(guess, solution)`` (optional) is called with every guess's
+    :class:`~ddecont.roots.zero_solve.ZeroSolution`, kept or not (which method gave it,
+    or why none did).  Returns a list of arrays (order of first discovery).
     """
-    from scipy.optimize import root
-
     state = tuple(state)
     sysx = DefiningSystem(state, [block], dict(at), "equilibrium")
     out = []
     for g in guesses:
         g = np.asarray(g, dtype=float)
-        try:
-            with np.errstate(all="ignore"):
-                sol = root(lambda x: _finite(sysx.residual(x), "guess"), g,
-                           jac=lambda x: _finite(sysx.jacobian(x), "guess"), method="hybr")
-                x = sol.x
-                r = np.max(np.abs(sysx.residual(x))) if np.all(np.isfinite(x)) else np.inf
-        except (SingularModel, ValueError, ZeroDivisionError, OverflowError, np.linalg.LinAlgError):
+        sol = solve_zero(lambda x: _finite(sysx.residual(x), "guess"),
+                         lambda x: _finite(sysx.jacobian(x), "guess"), g, tol=tol)
+        if on_solution is not None:
+            on_solution(g, sol)
+        if not sol.converged:
             continue
-        if not (np.isfinite(r) and r <= tol * (1 + np.max(np.abs(x)))):
-            continue
+        x = sol.x
         if not any(np.max(np.abs(x - y)) <= DEDUP_TOL * (1 + np.max(np.abs(y))) for y in out):
             out.append(x)
     return out

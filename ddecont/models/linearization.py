@@ -2,15 +2,16 @@
 
 :class:`ModelDerivation` is what :meth:`DDEModel.derive
 <ddecont.models.file.DDEModel.derive>` returns.  Its numerics -- the delays,
-the equilibrium (closed form, or solved by ``scipy.optimize.root``), the
+the equilibrium (closed form, or solved by :func:`~ddecont.roots.zero_solve.solve_zero`), the
 check that the right-hand side is defined there, the delay matrices
 ``A_0, A_k`` and the characteristic function -- are functions generated from
 the symbolic derivation (:mod:`ddecont.models.derivation`) and, for a model
 read from a file, cached on disk keyed by the file's content
 (:mod:`ddecont.models.derivation_cache`).  A warm derivation imports neither
 sympy nor scipy until a symbolic attribute (``equilibrium``, ``jacobians``,
-``matrix``, ``determinant``, ``factored``) is read or a numeric equilibrium is
-solved: those are built on first access.
+``matrix``, ``determinant``, ``factored``) is read (built on first access), and a
+numeric equilibrium imports ``scipy.optimize`` only where certified Newton does not
+settle it.
 
 The functions of a record (``{name: callable}``, see
 :func:`ddecont.models.derivation_cache.expected_functions`):
@@ -39,7 +40,7 @@ import numpy as np
 from .._result import JsonResult
 from .._validation import check_finite
 from ..characteristic import merge_params
-from ..roots.newton import polish_zero
+from ..roots.zero_solve import solve_zero
 from .parse import ModelError
 
 __all__ = ["ModelDerivation", "delay_matrices", "parameter_values", "symbolic_text",
@@ -166,26 +167,42 @@ class ModelDerivation(JsonResult):
         return check_parameters(self.model, merge_params(params, kw), self._delay_fns)
 
     def solve_equilibrium(self, params=None, /, **kw) -> dict:
-        """``{variable: value}`` of the equilibrium at these parameters (floats)."""
+        """``{variable: value}`` of the equilibrium at these parameters (floats).
+
+        A numeric equilibrium is solved from the file's guess by
+        :func:`~ddecont.roots.zero_solve.solve_zero` (certified Newton, else ``hybr``;
+        :meth:`equilibrium_solution` gives its full outcome); a failure raises
+        :class:`ModelError` saying what each method did."""
         vals = self.parameter_values(merge_params(params, kw))
         variables = self.model.variables
-        pv = [vals[p] for p in self.model.parameters]
         if self.equilibrium_kind == "symbolic":
+            pv = [vals[p] for p in self.model.parameters]
             return {v: self._real_value(i, v, pv, vals) for i, v in enumerate(variables)}
-        from scipy.optimize import root
+        sol, x0 = self._solve_numeric(vals)
+        if not sol.converged:
+            raise ModelError(f"equilibrium: cannot be found numerically at {vals} from the "
+                             f"guess {dict(zip(variables, x0.tolist()))} "
+                             f"(residual {sol.residual:.2g}: {sol.message}); give "
+                             f"'equilibrium' or 'equilibrium_guess'")
+        return dict(zip(variables, (float(v) for v in sol.x)))
 
-        n = len(variables)
+    def equilibrium_solution(self, params=None, /, **kw):
+        """The solver's outcome for a numeric equilibrium at these parameters
+        (:class:`~ddecont.roots.zero_solve.ZeroSolution`: ``x``, ``status``, ``method``
+        -- ``newton`` or ``hybr`` --, ``residual``, ``message``); nothing is raised for a
+        failure.  ``None`` for a symbolic (closed-form) equilibrium."""
+        if self.equilibrium_kind == "symbolic":
+            return None
+        return self._solve_numeric(self.parameter_values(merge_params(params, kw)))[0]
+
+    def _solve_numeric(self, vals):
+        """``(ZeroSolution, guess)`` of ``F(x; p) = 0`` from the file's guess."""
+        pv = [vals[p] for p in self.model.parameters]
+        n = len(self.model.variables)
         x0 = np.array([float(self._fn[f"guess_{i}"](*pv)) for i in range(n)])
         F = lambda x: self._vector("F", n, [*x, *pv])  # noqa: E731
         J = lambda x: self._matrix("J", n, n, [*x, *pv])  # noqa: E731
-        sol = root(F, x0, jac=J, method="hybr")
-        x = polish_zero(F, J, sol.x)
-        res = np.max(np.abs(F(x))) if np.all(np.isfinite(x)) else np.inf
-        if not res <= EQ_TOL * (1 + np.max(np.abs(x))):
-            raise ModelError(f"equilibrium: cannot be found numerically at {vals} from the "
-                             f"guess {dict(zip(variables, x0.tolist()))} "
-                             f"(residual {res:.2g}); give 'equilibrium' or 'equilibrium_guess'")
-        return dict(zip(variables, (float(v) for v in x)))
+        return solve_zero(F, J, x0, tol=EQ_TOL), x0
 
     def _real_value(self, i: int, v: str, pv, vals) -> float:
         """Closed-form coordinate ``v = eq_i(p)``: finite and real.  Evaluated in double
