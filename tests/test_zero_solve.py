@@ -245,7 +245,8 @@ def test_not_finite_at_the_guess_is_a_status(F, J, why):
 
 def test_hostile_systems_give_a_status_not_an_exception():
     """A Jacobian singular everywhere, ``F`` raising once the iterate leaves its domain,
-    a guess not finite: each a status and a message."""
+    ``J`` not finite at a guess where ``F`` is exactly 0 (the guess is the answer, as hybr
+    returned it), a guess not finite: each a status and a message."""
     s = solve_zero(lambda x: x ** 2 + 1, lambda x: np.zeros((1, 1)), [0.5])
     assert s.status == "not-converged" and s.method == "hybr" and "singular" in s.newton
 
@@ -257,6 +258,8 @@ def test_hostile_systems_give_a_status_not_an_exception():
     assert s.method == "hybr" and s.status in ("failed", "converged")
     assert s.status == "converged" or "outside the domain" in s.message
     assert not s.converged or abs(s.x[0]) <= 1e-15
+    s = solve_zero(lambda x: x - 1, lambda x: np.array([[np.nan]]), [1.0])  # F(1) = 0
+    assert s.converged and s.method == "guess" and s.x.tolist() == [1.0]
     s = solve_zero(lambda x: x, lambda x: np.eye(1), [np.nan])
     assert s.status == "not-finite" and s.method == "none"
     with pytest.raises(ValueError, match="tol"):

@@ -38,7 +38,7 @@ from ..continuation.branch import Branch, SpecialKind, SpecialPoint, Status
 from ..continuation.events import Event
 from ..errors import ContinuationError, RootCountError
 from ..roots import count_unstable
-from ..roots.zero_solve import solve_zero
+from ..roots.zero_solve import ZeroSolution, solve_zero
 from .blocks import EquationBlock, hopf_block
 from .equilibrium_result import EquilibriumBranch, EquilibriumResult
 from .frequency_guess import hopf_frequency_guesses
@@ -98,7 +98,8 @@ class _Problem:
 
 def find_equilibria(block: EquationBlock, state: Sequence[str], at: Mapping[str, float],
                     guesses: Sequence[Sequence[float]], *, tol: float = 1e-10,
-                    on_solution: Callable | None = None) -> list:
+                    on_solution: Callable[[np.ndarray, ZeroSolution], None] | None = None
+                    ) -> list:
     """Solutions of ``F(x; p) = 0`` at the parameters ``at`` from each guess, deduplicated.
 
     Each guess goes to :func:`~ddecont.roots.zero_solve.solve_zero` (certified Newton

@@ -40,7 +40,7 @@ import numpy as np
 from .._result import JsonResult
 from .._validation import check_finite
 from ..characteristic import merge_params
-from ..roots.zero_solve import solve_zero
+from ..roots.zero_solve import ZeroSolution, solve_zero
 from .parse import ModelError
 
 __all__ = ["ModelDerivation", "delay_matrices", "parameter_values", "symbolic_text",
@@ -186,7 +186,7 @@ class ModelDerivation(JsonResult):
                              f"'equilibrium' or 'equilibrium_guess'")
         return dict(zip(variables, (float(v) for v in sol.x)))
 
-    def equilibrium_solution(self, params=None, /, **kw):
+    def equilibrium_solution(self, params=None, /, **kw) -> ZeroSolution | None:
         """The solver's outcome for a numeric equilibrium at these parameters
         (:class:`~ddecont.roots.zero_solve.ZeroSolution`: ``x``, ``status``, ``method``
         -- ``newton`` or ``hybr`` --, ``residual``, ``message``); nothing is raised for a

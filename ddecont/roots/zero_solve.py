@@ -50,7 +50,9 @@ The result says which method gave the answer (``method``), why Newton was not
 certified (``newton``), and whether the residual test was met (``status``);
 nothing is raised for a hostile system: ``F`` or ``J`` not finite (or raising an
 arithmetic error) at the guess gives ``status = "not-finite"`` and no solver run
-(no method can start there); a singular ``J`` sends the guess to ``hybr``, whose
+(no method can start there), unless ``F`` is exactly 0 there (``method = "guess"``: the
+guess is returned, as ``hybr`` returns it; whether the system is differentiable there is
+the caller's question); a singular ``J`` sends the guess to ``hybr``, whose
 outcome is reported as it is.
 """
 
@@ -93,7 +95,9 @@ class ZeroSolution:
         ``not-finite`` (``F`` or ``J`` not finite at the guess: nothing run),
         ``failed`` (``F`` or ``J`` raised during ``hybr``).
     method : str
-        ``"newton"`` (certified), ``"hybr"`` (MINPACK, then polished) or ``"none"``.
+        ``"newton"`` (certified), ``"hybr"`` (MINPACK, then polished), ``"guess"``
+        (``F`` is exactly 0 at the guess, which is returned whatever ``J`` is there) or
+        ``"none"``.
     residual : float
         ``max|F(x)|`` (``inf`` when not finite).
     iterations : int
@@ -248,7 +252,11 @@ def solve_zero(F, J, x0, *, tol: float = 1e-10) -> ZeroSolution:
     if n == 0 or not np.all(np.isfinite(x0)):
         return ZeroSolution(x0, "not-finite", "none", np.inf, 0, "not run",
                             f"the guess {x0.tolist()} is not a finite vector")
-    f0, J0 = _eval(F, x0, (n,)), _eval(J, x0, (n, n))
+    f0 = _eval(F, x0, (n,))
+    if not isinstance(f0, str) and not np.any(f0):
+        return ZeroSolution(x0, "converged", "guess", 0.0, 0, "not run",
+                            "F vanishes at the guess: it is the answer")
+    J0 = _eval(J, x0, (n, n))
     for name, v in (("F", f0), ("J", J0)):
         if isinstance(v, str):
             return ZeroSolution(x0, "not-finite", "none", np.inf, 0, "not run",
