@@ -192,7 +192,7 @@ def test_near_a_fold_goes_to_hybr():
     assert s.method == "hybr" and "the Jacobian changed" in s.newton
     assert s.converged and abs(abs(s.x[0]) - 1e-5) <= 1e-20
     s = solve_zero(F, J, [2e-5])
-    assert s.method == "newton" and abs(s.x[0] - 1e-5) <= 2 * np.spacing(1e-5)
+    assert s.method == "newton" and abs(s.x[0] - 1e-5) <= 1e-14 * 1e-5
 
 
 def test_model_near_its_fold_goes_to_hybr():

@@ -105,8 +105,13 @@ def _equilibrium_block(model) -> EquationBlock:
         x = a(v)
         return np.asarray([f(*x) for f in F], dtype=float).ravel()
 
-    def gradient(v):
+    flat = [g for gs in grads.values() for g in gs]
+
+    def gradient(v):  # one array for every entry (each Newton step of an equilibrium asks)
         x = a(v)
+        G = np.asarray([g(*x) for g in flat], dtype=float)
+        if G.shape == (len(flat),):
+            return dict(zip(grads, G.reshape(len(grads), n)))
         return {q: np.asarray([g(*x) for g in gs], dtype=float).ravel() * np.ones(n)
                 for q, gs in grads.items()}
 

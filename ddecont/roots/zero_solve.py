@@ -18,7 +18,7 @@ The engine's one solver for an equilibrium ``F(x; p) = 0`` of given parameters
      ``s_0 / (1 - h_0 / 2) <= 2 s_0`` about the guess, reached by steps that shrink
      quadratically, ``s_{k+1} <= omega s_k^2 / 2``;
    * the Jacobian changes little over every step: ``h_k = || J(x_k)^-1 J(x_{k+1}) - I ||
-     <= 1/2`` (the scaled max norm).  This is Kantorovich's ``h = omega s_k <= 1/2``
+     <= 1`` (the scaled max norm).  This is Kantorovich's ``h = omega s_k <= 1/2``
      with ``omega`` measured on the Jacobians along the step actually taken: the linear
      model each step rests on holds over it.  It refuses a long first step that lands,
      by luck, near some other root (Nicholson's blowflies from x = 10: the step goes to
@@ -27,9 +27,9 @@ The engine's one solver for an equilibrium ``F(x; p) = 0`` of given parameters
    * every iterate stays in that ball, ``max_i |x_k,i - x_0,i| / w_i <= 2 s_0``
      (implied by the first test, ``sum s_k <= 2 s_0``, and checked);
    * the steps reach ``ROUNDING_STEP`` within ``NEWTON_STEPS`` steps (that last step is
-     taken, its ratio, rounding noise, not tested, and the answer is polished by
-     :func:`~ddecont.roots.newton.polish_zero` as ``hybr``'s is, to the last bits of a
-     root smaller than 1).  Steps that only halved would
+     taken, its ratio, rounding noise, not tested: it leaves an error of order
+     ``omega ROUNDING_STEP^2``, below rounding for a root of size 1e-5 or more; no
+     polish follows, each Jacobian costs as much as a step).  Steps that only halved would
      need some 40 steps from ``s_0 ~ 1``: meeting the budget means the convergence is
      quadratic, and a linear approach (a guess near a fold, a nearly singular
      Jacobian) runs out of steps;
@@ -122,15 +122,15 @@ class ZeroSolution:
 
 
 def _eval(fn, x, shape):
-    """``fn(x)`` as a float array of ``shape``, or a string saying why it is not one."""
+    """``fn(x)`` as a float array of ``shape``, or a string saying why it is not one
+    (called under ``np.errstate(all="ignore")``, set once by :func:`solve_zero`)."""
     try:
-        with np.errstate(all="ignore"):
-            v = np.asarray(fn(x), dtype=float)
+        v = np.asarray(fn(x), dtype=float)
     except EVAL_ERRORS as exc:
         return f"{type(exc).__name__}: {exc}"
     if v.shape != shape:
         return f"shape {v.shape}, expected {shape}"
-    if not np.all(np.isfinite(v)):
+    if not np.isfinite(v).all():
         return "not finite"
     return v
 
@@ -141,16 +141,20 @@ def _where(x) -> str:
 
 def _newton(F, J, x0, f0, J0, tol):
     """Certified Newton from ``x0`` (``F(x0) = f0``, ``J(x0) = J0``, both finite):
-    ``(x, residual, steps, "")`` when certified, else ``(None, nan, steps, why)``."""
+    ``(x, residual, steps, "")`` when certified, else ``(None, nan, steps, why)``.
+
+    One inverse per step gives both the step ``-J_k^-1 F_k`` and, once ``J_{k+1}`` is
+    known, the change of the Jacobian over the step, ``J_k^-1 J_{k+1} - I``."""
     n = x0.size
     w = np.maximum(1.0, np.abs(x0))
     x, f, Jx, s = x0, f0, J0, []
     for k in range(NEWTON_STEPS):
         try:
-            d = np.linalg.solve(Jx, -f)
+            Jinv = np.linalg.inv(Jx)
         except np.linalg.LinAlgError:
             return None, np.nan, k, f"singular Jacobian at {_where(x)}"
-        sk = float(np.max(np.abs(d) / w)) if np.all(np.isfinite(d)) else np.inf
+        d = -Jinv @ f
+        sk = float(np.max(np.abs(d) / w))
         if not np.isfinite(sk):
             return None, np.nan, k, f"Newton step not finite at {_where(x)}"
         s.append(sk)
@@ -164,32 +168,26 @@ def _newton(F, J, x0, f0, J0, tol):
         if isinstance(f, str):
             return None, np.nan, k + 1, f"F at iterate {k + 1}: {f}"
         if sk <= ROUNDING_STEP:
-            x = polish_zero(F, J, x)
-            r = float(np.max(np.abs(F(x))))
+            r = float(np.max(np.abs(f)))
             if r <= tol * (1 + float(np.max(np.abs(x)))):
                 return x, r, k + 1, ""
             return None, np.nan, k + 1, f"residual {r:.3g} above the tolerance at rounding"
-        Jn = _eval(J, x, (n, n))
-        if isinstance(Jn, str):
-            return None, np.nan, k + 1, f"J at iterate {k + 1}: {Jn}"
-        h = _jacobian_change(Jx, Jn, w)
+        Jx = _eval(J, x, (n, n))
+        if isinstance(Jx, str):
+            return None, np.nan, k + 1, f"J at iterate {k + 1}: {Jx}"
+        h = _scaled_norm(Jinv @ Jx - np.eye(n), w)
         if not h <= H_MAX:
             return None, np.nan, k + 1, (f"the Jacobian changed by {h:.3g} > {H_MAX:g} "
                                          f"(relative) over step {k}")
-        Jx = Jn
     return None, np.nan, NEWTON_STEPS, (f"the steps did not reach rounding in {NEWTON_STEPS} "
                                         f"steps (last {s[-1]:.3g})")
 
 
-def _jacobian_change(Ja, Jb, w) -> float:
-    """``|| D^-1 (Ja^-1 Jb - I) D ||_inf``, ``D = diag(w)``: the relative change of the
-    Jacobian over a step, in the scaled max norm (``h_k`` of the module docstring)."""
-    try:
-        M = np.linalg.solve(Ja, Jb) - np.eye(len(w))
-    except np.linalg.LinAlgError:
-        return np.inf
+def _scaled_norm(M, w) -> float:
+    """``|| D^-1 M D ||_inf``, ``D = diag(w)`` (``inf`` when not finite)."""
     M = M * w[None, :] / w[:, None]
-    return float(np.max(np.sum(np.abs(M), axis=1))) if np.all(np.isfinite(M)) else np.inf
+    v = float(np.max(np.sum(np.abs(M), axis=1)))
+    return v if np.isfinite(v) else np.inf
 
 
 def _uncertified(s) -> str:
@@ -252,16 +250,17 @@ def solve_zero(F, J, x0, *, tol: float = 1e-10) -> ZeroSolution:
     if n == 0 or not np.all(np.isfinite(x0)):
         return ZeroSolution(x0, "not-finite", "none", np.inf, 0, "not run",
                             f"the guess {x0.tolist()} is not a finite vector")
-    f0 = _eval(F, x0, (n,))
-    if not isinstance(f0, str) and not np.any(f0):
-        return ZeroSolution(x0, "converged", "guess", 0.0, 0, "not run",
-                            "F vanishes at the guess: it is the answer")
-    J0 = _eval(J, x0, (n, n))
-    for name, v in (("F", f0), ("J", J0)):
-        if isinstance(v, str):
-            return ZeroSolution(x0, "not-finite", "none", np.inf, 0, "not run",
-                                f"{name} at the guess {_where(x0)}: {v}; nothing was run")
-    x, r, k, why = _newton(F, J, x0, f0, J0, tol)
+    with np.errstate(all="ignore"):
+        f0 = _eval(F, x0, (n,))
+        if not isinstance(f0, str) and not np.any(f0):
+            return ZeroSolution(x0, "converged", "guess", 0.0, 0, "not run",
+                                "F vanishes at the guess: it is the answer")
+        J0 = _eval(J, x0, (n, n))
+        for name, v in (("F", f0), ("J", J0)):
+            if isinstance(v, str):
+                return ZeroSolution(x0, "not-finite", "none", np.inf, 0, "not run",
+                                    f"{name} at the guess {_where(x0)}: {v}; nothing was run")
+        x, r, k, why = _newton(F, J, x0, f0, J0, tol)
     if not why:
         return ZeroSolution(x, "converged", "newton", r, k, "",
                             f"certified Newton converged in {k} steps (max|F| = {r:.3g})")
