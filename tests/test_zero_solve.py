@@ -288,3 +288,45 @@ def test_certified_solve_does_not_import_scipy_optimize():
                          env=env, capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[:2] == ["newton newton False", "hybr True"]
+
+
+def test_warm_model_equilibria_imports_no_sympy(cache):
+    """``model equilibria`` on Mackey-Glass (its file's equilibrium ``(beta/gamma - 1)^(1/n)``
+    and sympy's closed forms are the starts), after a ``model stability`` run has cached the
+    model's derivation: the first equilibria run derives the starting points, the second
+    evaluates them from the cache without importing sympy and prints the same JSON; the
+    nonzero branch starts at mpmath's ``(beta/0.5 - 1)^(1/n)``."""
+    import json
+
+    code = """if True:
+        import contextlib, io, json, runpy, sys
+        sys.argv = ["ddecont", "model", "equilibria", sys.argv[1], "--free", "gamma",
+                    "--range", "gamma", "0.5", "1.5", "--json", "--quiet"]
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            try:
+                runpy.run_module("ddecont", run_name="__main__")
+            except SystemExit as exc:
+                assert exc.code in (0, None), exc.code
+        print(json.dumps({"out": json.loads(out.getvalue()), "sympy": "sympy" in sys.modules}))
+    """
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    r = subprocess.run([sys.executable, "-m", "ddecont", "model", "stability",
+                        str(MODELS / "mackey_glass.toml"), "--json"], env=env,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    runs = []
+    for _ in range(2):
+        r = subprocess.run([sys.executable, "-c", code, str(MODELS / "mackey_glass.toml")],
+                           env=env, capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        runs.append(json.loads(r.stdout.splitlines()[-1]))
+    cold, warm = runs
+    assert cold["sympy"] and not warm["sympy"]
+    assert warm["out"] == cold["out"]
+    pts = warm["out"]["points"]
+    mp.mp.dps = 30
+    want = float(mp.power(mp.mpf(2) / mp.mpf("0.5") - 1, 1 / mp.mpf("9.65")))
+    mp.mp.dps = 15
+    starts = sorted(p["x"] for p in pts if p["gamma"] == 0.5)
+    assert len(starts) == 2 and starts[0] == 0.0 and abs(starts[1] - want) <= 1e-13 * want

@@ -19,13 +19,11 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-import sympy as sp
 
 from ..bifurcation.blocks import EquationBlock
 from ..bifurcation.equilibria import continue_equilibria, find_equilibria
-from ..characteristic import LAM, CharacteristicFunction, merge_params
-from ..symbolic.charmatrix import characteristic_determinant, delay_jacobians
-from .derivation import parameter_values
+from ..characteristic import CharacteristicFunction, merge_params
+from .linearization import parameter_values
 from .parse import ModelError
 
 __all__ = ["state_characteristic", "equilibrium_block", "equilibria", "equilibria_at"]
@@ -37,6 +35,8 @@ MAX_GUESSES = 64
 
 
 def _simplify(e):
+    import sympy as sp
+
     return sp.simplify(e) if sp.count_ops(e) < 400 else e
 
 
@@ -69,6 +69,11 @@ def _cached_state_characteristic(model) -> CharacteristicFunction:
 
 
 def _state_characteristic(model) -> CharacteristicFunction:
+    import sympy as sp
+
+    from ..characteristic import LAM
+    from ..symbolic.charmatrix import characteristic_determinant, delay_jacobians
+
     cur, delayed, rhs, _ = _collapsed(model)
     xs = [sp.Symbol(v) for v in model.variables]
     jac = delay_jacobians(rhs, cur, delayed, dict(zip(cur, xs)))
@@ -121,6 +126,8 @@ def _equilibrium_block(model) -> EquationBlock:
 
 def _block_table(model):
     """Cold path: ``({}, table)`` of ``F(x; p)`` (delays collapsed) and its gradients."""
+    import sympy as sp
+
     cur, _, _, eqs = _collapsed(model)
     xs = [sp.Symbol(v) for v in model.variables]
     ps = [sp.Symbol(p) for p in model.parameters]
@@ -142,17 +149,61 @@ def _block_expected(meta, model) -> dict:
             **{f"dF_{k}_{i}": na for k in range(na) for i in range(n)}}
 
 
-def _closed_forms(model, vals):
-    out = []
+def _start_functions(model):
+    """``(meta, functions)`` of the starting points in the parameters: ``start_j_i`` the
+    ``i``-th coordinate of every closed-form equilibrium sympy finds (``meta["starts"]``
+    of them; the file's ``equilibrium`` last, when given) and ``guess_i`` the file's guess.
+    Cached with a model file (entry ``model/equilibrium-starts``): warm, no sympy."""
+    from .function_cache import cached_functions
+
+    return model.memo("equilibrium_starts", lambda: cached_functions(
+        model, "model/equilibrium-starts", __file__, lambda: _starts_table(model),
+        lambda meta: _starts_expected(meta, model)))
+
+
+def _starts_table(model):
+    """Cold path: ``({"starts": m}, table)`` (see :func:`_start_functions`)."""
+    import sympy as sp
+
+    ps = [sp.Symbol(p) for p in model.parameters]
     # memoised on the model and cached with a model file: solved at most once
     sols = list(model.closed_form_equilibria() or [])
     if model.equilibrium_given is not None:
         sols.append(model.equilibrium_given)
-    subs = {sp.Symbol(k): v for k, v in vals.items()}
-    for s in sols:
+    def expr(e):  # the parsed model's expressions (a plain number as a sympy number)
+        return e if isinstance(e, sp.Basic) else sp.Integer(e) if isinstance(e, int) \
+            else sp.Float(e)
+
+    sols = [s for s in sols if all(expr(s[v]).free_symbols <= set(ps) for v in model.variables)]
+    table = {f"start_{j}_{i}": (ps, expr(s[v])) for j, s in enumerate(sols)
+             for i, v in enumerate(model.variables)}
+    table.update({f"guess_{i}": (ps, expr(model.equilibrium_guess[v]))
+                  for i, v in enumerate(model.variables)})
+    return {"starts": len(sols)}, table
+
+
+def _starts_expected(meta, model) -> dict:
+    from .function_cache import need
+
+    m = meta.get("starts") if isinstance(meta, dict) and set(meta) == {"starts"} else None
+    need(type(m) is int and 0 <= m <= 1000, "starts")
+    n, k = len(model.variables), len(model.parameters)
+    return {**{f"start_{j}_{i}": k for j in range(m) for i in range(n)},
+            **{f"guess_{i}": k for i in range(n)}}
+
+
+def _closed_forms(model, vals):
+    """The real closed-form equilibria at ``vals``, evaluated in complex arithmetic (a
+    coordinate whose imaginary part is not rounding is refused)."""
+    meta, fn = _start_functions(model)
+    zs = [np.complex128(vals[p]) for p in model.parameters]
+    out = []
+    for j in range(meta["starts"]):
         try:
-            x = np.array([complex(sp.N(s[v].subs(subs))) for v in model.variables])
-        except (TypeError, ValueError, ZeroDivisionError):
+            with np.errstate(all="ignore"):
+                x = np.array([complex(fn[f"start_{j}_{i}"](*zs))
+                              for i in range(len(model.variables))])
+        except (TypeError, ValueError, ZeroDivisionError, OverflowError):
             continue
         if np.all(np.isfinite(x)) and np.all(np.abs(x.imag) <= 1e-12 * (1 + np.abs(x.real))):
             out.append(x.real)
@@ -161,8 +212,10 @@ def _closed_forms(model, vals):
 
 def _guesses(model, vals, user):
     n = len(model.variables)
-    subs = {sp.Symbol(k): v for k, v in vals.items()}
-    g = [np.array([float(sp.N(model.equilibrium_guess[v].subs(subs))) for v in model.variables])]
+    _, fn = _start_functions(model)
+    pv = [np.float64(vals[p]) for p in model.parameters]
+    with np.errstate(all="ignore"):  # a guess not defined here is nan: solve_zero says so
+        g = [np.array([float(np.real(fn[f"guess_{i}"](*pv))) for i in range(n)])]
     base = np.zeros(n)
     for item in user:
         b = base.copy()
