@@ -18,8 +18,9 @@ The engine's one solver for an equilibrium ``F(x; p) = 0`` of given parameters
      ``s_0 / (1 - h_0 / 2) <= 2 s_0`` about the guess, reached by steps that shrink
      quadratically, ``s_{k+1} <= omega s_k^2 / 2``;
    * the Jacobian changes little over every step: ``h_k = || J(x_k)^-1 J(x_{k+1}) - I ||
-     <= 1`` (the scaled max norm).  This is Kantorovich's ``h = omega s_k <= 1/2``
-     with ``omega`` measured on the Jacobians along the step actually taken: the linear
+     <= 1`` (the scaled max norm).  This is the Kantorovich quantity ``h = omega s_k``
+     (bounded by 1 as in Mysovskikh's ball of radius ``2 s_0``) with ``omega`` measured
+     on the Jacobians along the step actually taken: the linear
      model each step rests on holds over it.  It refuses a long first step that lands,
      by luck, near some other root (Nicholson's blowflies from x = 10: the step goes to
      0.2, by the root 0, across the root 3.82; ``h_0 = 29``), which the contraction
@@ -28,8 +29,8 @@ The engine's one solver for an equilibrium ``F(x; p) = 0`` of given parameters
      (implied by the first test, ``sum s_k <= 2 s_0``, and checked);
    * the steps reach ``ROUNDING_STEP`` within ``NEWTON_STEPS`` steps (that last step is
      taken, its ratio, rounding noise, not tested: it leaves an error of order
-     ``omega ROUNDING_STEP^2``, below rounding for a root of size 1e-5 or more; no
-     polish follows, each Jacobian costs as much as a step).  Steps that only halved would
+     ``omega ROUNDING_STEP^2``: rounding for a root of size 1, a relative 1e-14 for one
+     of size 1e-5; no polish follows, each Jacobian costs as much as a step).  Steps that only halved would
      need some 40 steps from ``s_0 ~ 1``: meeting the budget means the convergence is
      quadratic, and a linear approach (a guess near a fold, a nearly singular
      Jacobian) runs out of steps;
