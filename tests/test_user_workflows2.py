@@ -758,17 +758,25 @@ def test_phase_oscillators_count_changes_across_K_tau_minus_1():
         assert _cli(["model", "stability", PHASE, "--set", "K=-0.5", "--set", f"tau={tau}"])["unstable"] == n
 
 
-@pytest.mark.xfail(strict=True, reason="curve fold --model: where lam = 0 is a neutral root (a family "
-                   "of equilibria), det Delta(0) vanishes identically and the fold locus (a real root "
-                   "through the neutral one: K tau = -1, where the in-phase factor's lam = 0 is double) "
-                   "is not looked for on the deflated function: 'no fold curve found in the box' "
-                   "although the unstable count goes 1 -> 2 across tau = -1/K")
 def test_phase_oscillators_fold_through_the_neutral_root():
+    """det Delta(0; p) = 0 for every p (the family); the fold is where the neutral root becomes
+    double, g(0) = 0 for g = det Delta / lam: the in-phase factor's derivative 1 + K tau
+    vanishes, tau = -1/K (closed form), which crosses the box from K = -2 (tau = 1/2) to
+    K = -0.4 (tau = 5/2).  The counts on the two sides are those of the Lambert-W roots just
+    below and above the line: 1 (the anti-phase mode) and 2."""
     d = _cli(["curve", "fold", "--model", PHASE, "--free", "K", "tau", "--range", "K", "-2", "-0.4",
               "--range", "tau", "0.1", "3", "--quiet"])
-    assert len(d["curves"]) == 1
-    for pt in d["curves"][0]["points"]:
+    assert d["status"] == "completed" and len(d["curves"]) == 1
+    pts = d["curves"][0]["points"]
+    for pt in pts:
         assert pt["tau"] == pytest.approx(-1 / pt["K"], rel=1e-8)
+    assert min(pt["K"] for pt in pts) == pytest.approx(-2, abs=1e-6)
+    assert max(pt["K"] for pt in pts) == pytest.approx(-0.4, abs=1e-6)
+    for pt in pts[:: max(1, len(pts) // 5)]:
+        K, tau = pt["K"], pt["tau"]
+        below, above = (sum(z.real > 0 for z in phase_roots(K, t)) for t in (0.95 * tau, 1.05 * tau))
+        assert (below, above) == (1, 2)
+        assert sorted((pt["unstable_left"], pt["unstable_right"])) == [below, above]
 
 
 @pytest.mark.xfail(strict=True, reason="model equilibria (eqsolve's file): on a family of equilibria "

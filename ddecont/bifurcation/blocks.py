@@ -14,22 +14,31 @@ Blocks provided here, for a characteristic function ``f(lam; p)``
   ``-omega`` are different points when ``f`` has complex coefficients).  For
   real coefficients the second equation is divided by ``omega`` (see
   :func:`hopf_block`).
-* :func:`fold_block` -- ``f(0; p) = 0`` for real ``f`` (a real root through 0).
+* :func:`fold_block` -- ``g(0; p) = 0`` for real ``f`` (a real root through 0), ``g``
+  the deflated function ``f / lam^k`` where ``lam = 0`` is a neutral root of multiplicity
+  ``k`` (:func:`zero_root_multiplicity`; ``g = f`` when there is none), its Taylor
+  coefficients at 0 from :func:`deflated_zero_coefficient`.
 * :class:`EquationBlock` -- any user equations with gradients.
 """
 
 from __future__ import annotations
 
+import math
 from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-__all__ = ["EquationBlock", "hopf_block", "fold_block", "cf_values"]
+__all__ = ["EquationBlock", "hopf_block", "fold_block", "cf_values", "zero_root_multiplicity",
+           "deflated_zero_coefficient", "ZERO_ROOT_TOL"]
 
 #: Below this |omega| the regularised Hopf equation uses its omega -> 0 limit.
 OMEGA_LIMIT = 1e-12
 #: Below this |omega| d/domega of Im f(i omega)/omega is a central difference.
 OMEGA_FD = 1e-3
+#: A neutral root with ``|lam_n| <`` this (at the parameter values) is the root ``lam = 0``.
+ZERO_ROOT_TOL = 1e-12
+#: Relative step of the central differences of ``dg(0)/dp`` for ``k >= 2``.
+DEFLATED_FD = 6e-6
 
 
 def cf_values(cf, v: Mapping[str, float]) -> dict:
@@ -204,10 +213,48 @@ def hopf_block(cf, omega: str = "omega", *, regularise: bool | None = None) -> E
                                "regularised": bool(regularise)})
 
 
-def fold_block(cf) -> EquationBlock:
-    """Fold (saddle-node) condition ``f(0; p) = 0`` for real ``f``: one real equation.
+def zero_root_multiplicity(cf, vals: Mapping[str, float]) -> int:
+    """Total multiplicity ``k`` of the neutral roots of ``cf`` at ``lam = 0`` at ``vals``.
 
-    Gradient ``d f(0; p)/dp = f_p(0; p)``.
+    The neutral roots are those ``cf`` carries (proved roots for every parameter value,
+    e.g. the ``lam = 0`` of a family of equilibria); one counts when its value at ``vals``
+    is within ``ZERO_ROOT_TOL`` of 0.  Then ``f(0; p) = 0`` says nothing, and the real
+    root through 0 that a fold is, is a root of ``g = f / lam^k``.
+    """
+    return int(sum(m for z, m in cf.neutral(vals) if abs(z) < ZERO_ROOT_TOL))
+
+
+def deflated_zero_coefficient(cf, vals: Mapping[str, float], order: int = 0,
+                              k: int | None = None) -> float:
+    """``g^(order)(0) / order! = f^(k + order)(0) / (k + order)!`` (real part), with
+    ``g = f / lam^k`` and ``k`` the multiplicity of the neutral root 0
+    (:func:`zero_root_multiplicity` at ``vals`` unless given).
+
+    ``f``, ``f'`` and ``f''`` are the function's own (analytic) derivatives; higher
+    orders are mpmath's numerical derivatives at 15 digits.
+    """
+    k = zero_root_multiplicity(cf, vals) if k is None else int(k)
+    j = k + int(order)
+    if j == 0:
+        return float(complex(cf(0.0, vals)).real)
+    if j == 1:
+        return float(complex(cf.dlam(0.0, vals)).real)
+    if j == 2:
+        return float(complex(cf.d2lam(0.0, vals)).real) / 2
+    import mpmath
+    return float(mpmath.re(mpmath.diff(lambda z: cf.mp(z, vals), 0, j))) / math.factorial(j)
+
+
+def fold_block(cf) -> EquationBlock:
+    """Fold (saddle-node) condition ``g(0; p) = 0`` for real ``f``: one real equation.
+
+    ``g = f / lam^k`` with ``k`` the multiplicity of a neutral root ``lam = 0``
+    (:func:`zero_root_multiplicity`, at each evaluation): ``g(0) = f^(k)(0) / k!``, so
+    that on a family of equilibria (``f(0; p) = 0`` for every ``p``) the fold is where
+    the neutral root becomes ``k + 1``-fold; ``g = f`` without such a root.
+
+    Gradient ``dg(0; p)/dp``: ``f_p(0; p)`` (``k = 0``), ``f_{lam p}(0; p)`` (``k = 1``),
+    central differences of ``g(0; p)`` (``k >= 2``).
 
     Raises
     ------
@@ -220,10 +267,21 @@ def fold_block(cf) -> EquationBlock:
                          "complex coefficients (use the Hopf system with omega = 0)")
 
     def residual(v):
-        return [complex(cf(0.0, cf_values(cf, v))).real]
+        return [deflated_zero_coefficient(cf, cf_values(cf, v))]
 
     def gradient(v):
         pv = cf_values(cf, v)
-        return {p: [complex(cf.dparam(p, 0.0, pv)).real] for p in pv}
+        k = zero_root_multiplicity(cf, pv)
+        if k == 0:
+            return {p: [complex(cf.dparam(p, 0.0, pv)).real] for p in pv}
+        if k == 1:
+            return {p: [complex(cf.dlam_dparam(p, 0.0, pv)).real] for p in pv}
+        out = {}
+        for p, x in pv.items():
+            h = DEFLATED_FD * (1.0 + abs(x))
+            up, dn = ({**pv, p: x + s} for s in (h, -h))
+            out[p] = [(deflated_zero_coefficient(cf, up, 0, k)
+                       - deflated_zero_coefficient(cf, dn, 0, k)) / (2 * h)]
+        return out
 
     return EquationBlock("fold", 1, residual, gradient, tuple(cf.parameters), kind="fold")

@@ -9,7 +9,8 @@ points, solved by Newton (:meth:`DefiningSystem.solve`).
 Factories (``lam = i omega``, ``omega`` real of either sign):
 
 * :func:`hopf_system` -- unknowns ``(omega, p1, p2)``: ``f(i omega; p) = 0``;
-* :func:`fold_system` -- unknowns ``(p1, p2)``: ``f(0; p) = 0`` (real ``f``);
+* :func:`fold_system` -- unknowns ``(p1, p2)``: ``g(0; p) = 0`` (real ``f``; ``g = f / lam^k``
+  where ``lam = 0`` is a neutral root of multiplicity ``k``, else ``g = f``);
 * :func:`locus_system` -- any real equations ``h(p, extra) = 0`` with gradients
   (e.g. a locus that the symbolic layer reduced to one equation);
 * :func:`double_hopf_system` -- unknowns ``(omega1, omega2, p1, p2)``: two
@@ -232,7 +233,11 @@ def hopf_system(cf, p1: str, p2: str, fixed: Mapping[str, float] | None = None, 
 
 def fold_system(cf, p1: str, p2: str, fixed: Mapping[str, float] | None = None
                 ) -> DefiningSystem:
-    """Fold (saddle-node) line ``f(0; p1, p2) = 0`` of a real ``f``: unknowns ``(p1, p2)``."""
+    """Fold (saddle-node) line ``g(0; p1, p2) = 0`` of a real ``f``: unknowns ``(p1, p2)``.
+
+    ``g = f / lam^k`` where ``lam = 0`` is a neutral root of ``cf`` of multiplicity ``k``
+    (a family of equilibria: ``f(0; p) = 0`` for every ``p``), else ``g = f``
+    (:func:`~ddecont.bifurcation.blocks.fold_block`)."""
     fixed = _check_names(cf, p1, p2, fixed)
     return DefiningSystem((p1, p2), [fold_block(cf)], fixed, "fold")
 

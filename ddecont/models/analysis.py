@@ -21,27 +21,70 @@ import numpy as np
 
 from .._result import JsonResult
 from ..bifurcation import fold_system, hopf_system
-from ..bifurcation.blocks import EquationBlock, cf_values
+from ..bifurcation.blocks import (EquationBlock, cf_values, deflated_zero_coefficient,
+                                  zero_root_multiplicity)
 from ..bifurcation.systems import DefiningSystem
 from .parse import ModelError
 from .stability import ModelStability, stability  # noqa: F401 (the one-point analysis lives there)
 
-__all__ = ["ModelStability", "ModelCurve", "stability", "stability_locus", "deflated_at_zero"]
+__all__ = ["ModelStability", "ModelCurve", "stability", "stability_locus", "deflated_at_zero",
+           "degenerate_fold"]
+
+#: Fractions of each range at which :func:`degenerate_fold` samples the box (Gauss-Legendre
+#: nodes on [0, 1]: no symmetric point of the box).
+FOLD_CHECK_AT = (0.5 - 0.5 / 3 ** 0.5, 0.5, 0.5 + 0.5 / 3 ** 0.5)
+#: ``|g(0)|`` below this times ``max |g|`` on ``|lam| = 1/2`` is zero (rounding).
+FOLD_CHECK_TOL = 1e-10
 
 
 def deflated_at_zero(cf, vals, order: int = 0) -> float:
-    """``g^(order)(0) / order!`` of ``g = f / lam^k`` (``k`` = multiplicity of a neutral root 0)."""
-    import math
-    k = sum(m for z, m in cf.neutral(vals) if abs(z) < 1e-12)
-    j = k + order
-    if j == 0:
-        return complex(cf(0.0, vals)).real
-    if j == 1:
-        return complex(cf.dlam(0.0, vals)).real
-    if j == 2:
-        return complex(cf.d2lam(0.0, vals)).real / 2
-    import mpmath
-    return float(mpmath.re(mpmath.diff(lambda z: cf.mp(z, vals), 0, j))) / math.factorial(j)
+    """``g^(order)(0) / order!`` of ``g = f / lam^k`` (``k`` = multiplicity of a neutral root 0):
+    :func:`ddecont.bifurcation.blocks.deflated_zero_coefficient`, the fold condition's own
+    function."""
+    return deflated_zero_coefficient(cf, vals, order)
+
+
+def degenerate_fold(S, box) -> str | None:
+    """Why the fold condition ``g(0; p) = 0`` of ``S`` (a :class:`ModelSystems`) holds
+    throughout ``box``, or ``None`` when it does not.
+
+    ``g = f / lam^k`` with the neutral roots at 0 divided out
+    (:func:`~ddecont.bifurcation.blocks.zero_root_multiplicity`).  Where ``g(0)``
+    vanishes (to rounding: ``FOLD_CHECK_TOL`` times ``max |g(lam)|`` at
+    ``lam = +-1/2, i/2``) at all 9 points ``FOLD_CHECK_AT`` of the box, ``lam = 0`` is a
+    root of ``f`` of multiplicity above ``k`` for every parameter value there (a family
+    of equilibria not divided out, or divided with too low a multiplicity): a fold curve
+    cannot be told from the rest of the box.  Points where the model is not defined are
+    skipped; with none left there is no claim (``None``).
+    """
+    cf = S.cf
+    (lo1, hi1), (lo2, hi2) = box
+    ks, n = set(), 0
+    for a in FOLD_CHECK_AT:
+        for b in FOLD_CHECK_AT:
+            try:
+                vals = S.point(lo1 + a * (hi1 - lo1), lo2 + b * (hi2 - lo2))
+                k = zero_root_multiplicity(cf, vals)
+                g0 = abs(deflated_zero_coefficient(cf, vals, 0, k))
+                scale = max(abs(complex(cf.deflated(z, vals))) for z in (0.5, -0.5, 0.5j))
+            except (ModelError, ValueError, ArithmeticError):
+                continue
+            if not g0 <= FOLD_CHECK_TOL * scale:
+                return None
+            ks.add(k)
+            n += 1
+    if n == 0:
+        return None
+    k = max(ks)
+    if k == 0:
+        return (f"the fold condition is degenerate: det Delta(0; p) vanishes at all {n} "
+                "points sampled in the box, and no neutral root lam = 0 is known to divide "
+                "out (a family of equilibria not proved for all parameter values?); declare "
+                "it in the model file: neutral_roots = [\"0\"]")
+    return (f"the fold condition is degenerate: det Delta(lam) / lam^{k} vanishes at lam = 0 "
+            f"at all {n} points sampled in the box: the neutral root lam = 0 has multiplicity "
+            f"above {k} for every parameter value there; declare its multiplicity in "
+            "neutral_roots")
 
 
 class ModelCurve(JsonResult):

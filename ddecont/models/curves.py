@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..bifurcation.blocks import cf_values
-from ..bifurcation.curve_result import BifurcationCurve
+from ..bifurcation.curve_result import BifurcationCurve, CurveSet
 from ..bifurcation.curve_search import batch_counts, search_curves
 from ..bifurcation.envelope import deciding_view, refined_crossings
 from ..bifurcation.equilibria import (continue_equilibria, find_equilibria,
@@ -246,7 +246,7 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     file, joins the request), and a rerun of the same request reuses them (and the
     grid check's starts) and gives the same result.
     """
-    from .analysis import ModelSystems, deflated_at_zero
+    from .analysis import ModelSystems, deflated_at_zero, degenerate_fold
     if kind not in ("hopf", "fold"):
         raise ModelError(f"curve kind must be 'hopf' or 'fold', got {kind!r}")
     (lo1, hi1), (lo2, hi2) = (tuple(float(v) for v in r) for r in (p1_range, p2_range))
@@ -255,6 +255,11 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
                          f"{p2} {list(p2_range)}")
     S = ModelSystems(model, p1, p2, dict(params or {}))
     box = ((lo1, hi1), (lo2, hi2))
+    why = degenerate_fold(S, box) if kind == "fold" else None
+    if why is not None:  # every point would be a fold point: say so, find nothing
+        res = CurveSet(kind, p1, p2, box, S.fixed, [], [], "failed", why)
+        res.model_systems = S
+        return res
     n_grid = 4 * (n_lines + 1) + 1 if n_grid is None else int(n_grid)
     if isolas and n_grid < 2:
         raise ModelError(f"n_grid must be at least 2, got {n_grid}")

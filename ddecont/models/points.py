@@ -41,6 +41,7 @@ import mpmath
 from ..bifurcation.codim2 import (MpEquations, bogdanov_takens_system, double_hopf_system,
                                   fold_curve, generalized_hopf_system, hopf_curve,
                                   turning_point_system, zero_hopf_system)
+from ..bifurcation.blocks import zero_root_multiplicity
 from ..bifurcation.mp_refine import decimal_values, mp_str, refine
 from .parse import ModelError
 
@@ -224,7 +225,7 @@ def _failed(sp_, curve, digits, message):
 
 def _refine_one(model, d, cf, curve, sp_, digits, extra, eq_names, texts):
     point = _point_values(sp_, d, curve, eq_names)
-    k0 = sum(m for z, m in cf.neutral(point) if abs(z) < 1e-12)
+    k0 = zero_root_multiplicity(cf, point)
     system, names = _system(cf, sp_["type"], curve.p1, curve.p2, k0, extra, eq_names,
                             sp_.get("parameter"), getattr(curve, "kind", "hopf"), model)
     x0 = [sp_[n] if n in sp_ else point[n] for n in names]
