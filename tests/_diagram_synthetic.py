@@ -35,3 +35,17 @@ def synthetic_curve(kind, a_min, a_max, *, m=1.0, alpha=1.0, beta=1.0, tau_max=N
     else:
         raise ValueError(kind)
     return {"kind": kind, "params": params, "points": pts, "special_points": sp}
+
+
+def synthetic_diagram():
+    """The diagram of :func:`synthetic_curve` with six simulated transition points, two on
+    each side of the ring's and the rotating state's boundaries (the figures' tests)."""
+    from ddecont.models.swarm.diagram import stability_diagram, transition_points
+
+    d = stability_diagram(curve_function=synthetic_curve, progress=False)
+    d.points = transition_points(
+        [{"state": s, "a": 2.0, "tau": t, "final_state": "ring" if t < RING(2.0) else "other"}
+         for s in ("ring", "ring-split") for t in (1.9, 2.1)]
+        + [{"state": "rotating", "a": 3.0, "tau": t,
+            "final_state": "rotating" if t > BOUND(3.0) else "ring"} for t in (0.8, 0.9)])
+    return d

@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from _diagram_synthetic import BOUND, RING, synthetic_curve  # noqa: E402
+from _diagram_synthetic import BOUND, RING, synthetic_curve, synthetic_diagram  # noqa: E402
 
 from ddecont import plotting  # noqa: E402
 from ddecont._io import OutputError  # noqa: E402
-from ddecont.models.swarm.diagram import stability_diagram, transition_points  # noqa: E402
+from ddecont.models.swarm.diagram import stability_diagram  # noqa: E402
 from ddecont.plotting import workers  # noqa: E402
 
 NAMES = ("stability_diagram", "appendix_zoom", "frequencies")
@@ -37,13 +37,7 @@ def no_hang():
 
 @pytest.fixture(scope="module")
 def diagram():
-    d = stability_diagram(curve_function=synthetic_curve, progress=False)
-    d.points = transition_points(
-        [{"state": s, "a": 2.0, "tau": t, "final_state": "ring" if t < RING(2.0) else "other"}
-         for s in ("ring", "ring-split") for t in (1.9, 2.1)]
-        + [{"state": "rotating", "a": 3.0, "tau": t,
-            "final_state": "rotating" if t > BOUND(3.0) else "ring"} for t in (0.8, 0.9)])
-    return d
+    return synthetic_diagram()
 
 
 def _spectrum(peak):
