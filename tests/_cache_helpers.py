@@ -13,3 +13,14 @@ def rewrite_entry(path, mutate, rehash=True):
     if rehash:
         rec["sha256"] = _cache._digest(rec["payload"])
     path.write_text(json.dumps(rec))
+
+
+def tamper(path, case, marker):
+    """Damage the entry at ``path`` as ``case`` says: ``None`` truncates it to 100
+    characters (a torn write); ``(make_mutate, rehash)`` applies ``make_mutate(marker)``
+    through :func:`rewrite_entry` (``marker``: the file a planted payload would create)."""
+    if case is None:
+        path.write_text(path.read_text()[:100])
+    else:
+        make_mutate, rehash = case
+        rewrite_entry(path, make_mutate(marker), rehash)

@@ -21,7 +21,7 @@ from ddecont.models.derivation import derive
 from ddecont.models.file import DDEModel
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _cache_helpers import rewrite_entry  # noqa: E402
+from _cache_helpers import tamper  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TWO = ROOT / "examples" / "models" / "two_delays.toml"
@@ -103,11 +103,7 @@ def test_hostile_dparam_entry_is_detected_and_rederived(cache, tmp_path, capsys,
     marker = tmp_path / "MARKER"
     cold = _dp_values(DDEModel.from_toml(TWO))
     (path,) = _entries(cache, DPARAM)
-    if CASES[case] is None:
-        path.write_text(path.read_text()[:100])
-    else:
-        mutate, rehash = CASES[case]
-        rewrite_entry(path, mutate(marker), rehash)
+    tamper(path, CASES[case], marker)
     capsys.readouterr()
     again = _dp_values(DDEModel.from_toml(TWO))
     err = capsys.readouterr().err
@@ -205,11 +201,7 @@ def test_hostile_mp_dlam_entry_is_detected_and_rederived(cache, tmp_path, capsys
     marker = tmp_path / "MARKER"
     cold = _mp_dlam_values(DDEModel.from_toml(TWO))
     (path,) = [p for p in cache.iterdir() if p.name.startswith(_cache._slug(MP_DLAM + "2"))]
-    if CASES[case] is None:
-        path.write_text(path.read_text()[:100])
-    else:
-        mutate, rehash = CASES[case]
-        rewrite_entry(path, mutate(marker), rehash)
+    tamper(path, CASES[case], marker)
     capsys.readouterr()
     again = _mp_dlam_values(DDEModel.from_toml(TWO))
     err = capsys.readouterr().err

@@ -23,7 +23,7 @@ from ddecont.roots import one_delay
 from ddecont.roots.one_delay import characteristic_hopf_points, split_one_delay
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _cache_helpers import rewrite_entry  # noqa: E402
+from _cache_helpers import tamper  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 HUT = ROOT / "examples" / "models" / "hutchinson.toml"
@@ -115,11 +115,7 @@ def test_hostile_split_entry_is_detected_and_rederived(cache, tmp_path, capsys, 
     marker = tmp_path / "MARKER"
     cold = _values(DDEModel.from_toml(HUT))
     (path,) = _entries(cache)
-    if CASES[case] is None:
-        path.write_text(path.read_text()[:100])
-    else:
-        mutate, rehash = CASES[case]
-        rewrite_entry(path, mutate(marker), rehash)
+    tamper(path, CASES[case], marker)
     capsys.readouterr()
     again = _values(DDEModel.from_toml(HUT))
     err = capsys.readouterr().err

@@ -18,7 +18,7 @@ from ddecont.models.equilibria import equilibria_at
 from ddecont.models.file import DDEModel
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _cache_helpers import rewrite_entry  # noqa: E402
+from _cache_helpers import tamper  # noqa: E402
 
 NICHOLSON = Path(__file__).resolve().parents[1] / "examples" / "models" / "nicholson.toml"
 ENTRY = "model/equilibrium-starts"
@@ -65,11 +65,7 @@ def test_hostile_starts_entry_is_detected_and_rederived(cache, tmp_path, capsys,
     marker = tmp_path / "MARKER"
     cold = _equilibria()
     (path,) = [p for p in cache.iterdir() if p.name.startswith(_cache._slug(ENTRY))]
-    if CASES[case] is None:
-        path.write_text(path.read_text()[:100])
-    else:
-        mutate, rehash = CASES[case]
-        rewrite_entry(path, mutate(marker), rehash)
+    tamper(path, CASES[case], marker)
     capsys.readouterr()
     again = _equilibria()
     err = capsys.readouterr().err
