@@ -27,21 +27,13 @@ from ..bifurcation.systems import DefiningSystem
 from .parse import ModelError
 from .stability import ModelStability, stability  # noqa: F401 (the one-point analysis lives there)
 
-__all__ = ["ModelStability", "ModelCurve", "stability", "stability_locus", "deflated_at_zero",
-           "degenerate_fold"]
+__all__ = ["ModelStability", "ModelCurve", "stability", "stability_locus", "degenerate_fold"]
 
 #: Fractions of each range at which :func:`degenerate_fold` samples the box (Gauss-Legendre
 #: nodes on [0, 1]: no symmetric point of the box).
 FOLD_CHECK_AT = (0.5 - 0.5 / 3 ** 0.5, 0.5, 0.5 + 0.5 / 3 ** 0.5)
 #: ``|g(0)|`` below this times ``max |g|`` on ``|lam| = 1/2`` is zero (rounding).
 FOLD_CHECK_TOL = 1e-10
-
-
-def deflated_at_zero(cf, vals, order: int = 0) -> float:
-    """``g^(order)(0) / order!`` of ``g = f / lam^k`` (``k`` = multiplicity of a neutral root 0):
-    :func:`ddecont.bifurcation.blocks.deflated_zero_coefficient`, the fold condition's own
-    function."""
-    return deflated_zero_coefficient(cf, vals, order)
 
 
 def degenerate_fold(S, box) -> str | None:
@@ -151,7 +143,7 @@ class ModelSystems:
         cf = self.cf
 
         def res(v):
-            return [deflated_at_zero(cf, cf_values(cf, v), order)]
+            return [deflated_zero_coefficient(cf, cf_values(cf, v), order)]
         return DefiningSystem(system.unknowns, system.blocks + (
             EquationBlock(f"g{order}(0)", 1, res, None, tuple(cf.parameters)),),
             system.fixed, system.kind)

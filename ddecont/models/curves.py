@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..bifurcation.blocks import cf_values
+from ..bifurcation.blocks import cf_values, deflated_zero_coefficient
 from ..bifurcation.curve_result import BifurcationCurve, CurveSet
 from ..bifurcation.curve_search import batch_counts, search_curves
 from ..bifurcation.envelope import deciding_view, refined_crossings
@@ -52,7 +52,6 @@ def _line_closed(S, kind, free, other, value, lo, hi):
     ``LINE_SAMPLES`` points and each change is solved by Newton
     (:func:`ddecont.bifurcation.start.find_starts` with the counts computed at once).
     """
-    from ..models.analysis import deflated_at_zero
     exact = _exact_hopf_line(S, kind, free, other, value, lo, hi)
     if exact is not None:
         return exact
@@ -72,8 +71,8 @@ def _line_closed(S, kind, free, other, value, lo, hi):
 
     def guesses(a, b, i):
         if kind == "fold":
-            g0 = deflated_at_zero(S.cf, vals[i])
-            g1 = deflated_at_zero(S.cf, vals[i + 1])
+            g0 = deflated_zero_coefficient(S.cf, vals[i])
+            g1 = deflated_zero_coefficient(S.cf, vals[i + 1])
             if np.sign(g0) == np.sign(g1):
                 return []
             out = [{free: grid[i] + g0 / (g0 - g1) * (grid[i + 1] - grid[i])}]
@@ -197,7 +196,6 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
     (:func:`ddecont.bifurcation.isolas.unexplained_segments`), each searched as a short
     scan line.  Only the model's own equilibrium is sampled on the grid; a grid point with
     a root on the imaginary axis has no count here (it lies on a curve)."""
-    from .analysis import deflated_at_zero
     g1, g2 = (grid_lines(lo, hi, n_grid) for lo, hi in box)
     vals = []
     for a in g1:
@@ -212,7 +210,7 @@ def _isola_starts(S, kind, p1, p2, box, n_grid, curves, progress):
     signs = []
     for v in vals:
         try:
-            signs.append(None if v is None else float(np.sign(deflated_at_zero(S.cf, v))))
+            signs.append(None if v is None else float(np.sign(deflated_zero_coefficient(S.cf, v))))
         except (ValueError, ArithmeticError):
             signs.append(None)
     system = S.hopf() if kind == "hopf" else S.fold()
@@ -246,7 +244,7 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     file, joins the request), and a rerun of the same request reuses them (and the
     grid check's starts) and gives the same result.
     """
-    from .analysis import ModelSystems, deflated_at_zero, degenerate_fold
+    from .analysis import ModelSystems, degenerate_fold
     if kind not in ("hopf", "fold"):
         raise ModelError(f"curve kind must be 'hopf' or 'fold', got {kind!r}")
     (lo1, hi1), (lo2, hi2) = (tuple(float(v) for v in r) for r in (p1_range, p2_range))
@@ -272,7 +270,7 @@ def model_curves(model, kind, p1, p2, p1_range, p2_range, *, params=None, n_line
     cf = S.cf
 
     def g_test(v, order):
-        return deflated_at_zero(cf, cf_values(cf, v), order)
+        return deflated_zero_coefficient(cf, cf_values(cf, v), order)
 
     def side_values(v, a, b):
         try:
